@@ -1,1 +1,37 @@
-"""placeholder"""
+"""Fits of BCK's logarithmic growth against power laws for the shock radius R(t).
+
+Public API
+----------
+compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=None, d=2)
+    fit several laws to one curve and window; returns a Comparison (sequence of ModelFit).
+fit_model(model, t, R, sigma=None, window=None, d=2)
+    one law, one window.
+MODELS, make_model(name, d=2), model_names()
+    the registry of lmfit Models (bck, power13, power12, momentum, energy, power,
+    crossover, crossover_free, ambient).
+local_slope, propose_windows, bootstrap, collapse_curves
+load_curve, load_curves, bundled_datasets, compare_bundled(out_dir, quiet=False)
+Plots live in fitting.plotting (imported only when needed).
+"""
+from .models import (MODELS, AmbientScalingModel, BCKModel, CrossoverModel, ModelSpec,
+                     PowerLawModel, ambient_scaling, bck, crossover, log_ambient_scaling,
+                     log_bck, log_crossover, log_power_law, make_model, model_names,
+                     power_law)
+from .compare import Comparison, FitError, ModelFit, compare_models, fit_model
+from .slope import LocalSlope, Window, local_slope, log_noise, propose_windows
+from .io import Curve, load_curve, load_curves, read_metadata, write_curve
+from .bundled import bundled_datasets, compare_bundled, data_dir
+from .collapse import Collapse, collapse_curves
+from .errors import BootstrapResult, bootstrap
+
+__all__ = [
+    "MODELS", "ModelSpec", "make_model", "model_names",
+    "BCKModel", "PowerLawModel", "CrossoverModel", "AmbientScalingModel",
+    "bck", "log_bck", "power_law", "log_power_law", "crossover", "log_crossover",
+    "ambient_scaling", "log_ambient_scaling",
+    "compare_models", "fit_model", "Comparison", "ModelFit", "FitError",
+    "local_slope", "LocalSlope", "log_noise", "propose_windows", "Window",
+    "load_curve", "load_curves", "Curve", "read_metadata", "write_curve",
+    "bundled_datasets", "compare_bundled", "data_dir",
+    "collapse_curves", "Collapse", "bootstrap", "BootstrapResult",
+]

@@ -1,0 +1,83 @@
+"""``shock fit``: compare growth laws on a curve (or on every bundled dataset).
+
+    shock fit DATA.csv --models bck,power13,power --window 10:1000
+    shock fit --bundled
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["register", "run_fit"]
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    from .models import MODELS
+
+    p = subparsers.add_parser(
+        "fit", help="fit BCK and power laws to a curve R(t) and compare them",
+        description="Fit several growth laws to R(t) on one window; print chi2_red, AIC, "
+        "BIC, parameters with errors and correlations, the local slope; write CSV, JSON "
+        "and a figure (PNG, PDF). Models: " + ", ".join(MODELS) + ".")
+    p.add_argument("data", nargs="*", help="CSV file(s): project format (t,R[,sigma_R]) or "
+                   "a WebPlotDigitizer export")
+    p.add_argument("--bundled", action="store_true", help="run every bundled dataset")
+    p.add_argument("--models", default=None,
+                   help="comma-separated model names (default bck,power13,power; "
+                   "bck,power13,power,crossover with --bundled)")
+    p.add_argument("--window", default=None,
+                   help="fit window t_min:t_max (either end may be empty), or 'auto'")
+    p.add_argument("--d", type=float, default=None, help="dimension (default: metadata or 2)")
+    p.add_argument("--lam", type=float, default=None, help="Lambda for the ambient model")
+    p.add_argument("--space", choices=("log", "linear"), default="log",
+                   help="fit ln R (default) or R")
+    p.add_argument("--dataset", default=None,
+                   help="which dataset of a multi-dataset WebPlotDigitizer file")
+    p.add_argument("--no-figure", action="store_true", help="skip the PNG/PDF figure")
+    p.add_argument("-o", "--out", default="results/fit", help="output folder")
+    p.add_argument("-q", "--quiet", action="store_true", help="print nothing")
+    p.set_defaults(func=run_fit)
+    return p
+
+
+def run_fit(args) -> int:
+    from .bundled import DEFAULT_MODELS, compare_bundled
+    from .compare import FitError, compare_models
+    from .io import load_curves
+
+    try:
+        if args.bundled:
+            models = args.models or ",".join(DEFAULT_MODELS)
+            compare_bundled(args.out, quiet=args.quiet, models=models, d=args.d,
+                            window=args.window, figure=not args.no_figure)
+            return 0
+        if not args.data:
+            print("shock fit: give a DATA.csv or --bundled", file=sys.stderr)
+            return 2
+        models = args.models or "bck,power13,power"
+        for path in args.data:
+            curves = load_curves(path)
+            if args.dataset is not None:
+                curves = [c for i, c in enumerate(curves)
+                          if c.name == args.dataset or str(i) == args.dataset]
+                if not curves:
+                    print(f"shock fit: {path}: no dataset {args.dataset!r}", file=sys.stderr)
+                    return 2
+            for curve in curves:
+                d = args.d if args.d is not None else curve.meta.get("d", 2)
+                lam = args.lam if args.lam is not None else curve.meta.get("lam")
+                label = curve.name or Path(path).stem
+                if curve.synthetic and "synthetic" not in label.lower():
+                    label = "SYNTHETIC " + label
+                comp = compare_models(curve.t, curve.R, curve.sigma, models=models,
+                                      window=args.window, d=d, space=args.space, lam=lam,
+                                      label=label, meta=curve.meta)
+                paths = comp.write(args.out, figure=not args.no_figure)
+                if not args.quiet:
+                    print(comp.table())
+                    print(f"  wrote {', '.join(str(v) for v in paths.values())}\n")
+    except (ValueError, FitError, FileNotFoundError) as exc:
+        print(f"shock fit: error: {exc}", file=sys.stderr)
+        return 2
+    return 0

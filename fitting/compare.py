@@ -1,0 +1,432 @@
+"""Fit several growth laws to one curve on one window and compare them.
+
+``compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=None, d=2)``
+returns a :class:`Comparison`: a sequence of :class:`ModelFit` (one per model, in the order
+asked) plus the data, the local slope and proposed windows, with writers for a terminal
+table, CSV, JSON and (through :mod:`fitting.plotting`) a figure.
+
+Conventions
+-----------
+* Fits are made in ln R by default (``space="log"``) with weights R/sigma_R, i.e. the
+  relative error; ``space="linear"`` fits R with weights 1/sigma_R.
+* With sigma given, errors are taken at face value (``scale_covar=False``) and
+  AIC = chi^2 + 2k, BIC = chi^2 + k ln n (Gaussian likelihood, known variance).  Without
+  sigma the variance is profiled out: AIC = n ln(chi^2/n) + 2k, BIC = n ln(chi^2/n) + k ln n,
+  and parameter errors are scaled by chi^2_red (lmfit's default).  Both drop the same
+  constant for every model, so only differences (``delta_aic``) mean anything.
+* k counts the parameters that vary; fixed exponents are listed with stderr 0.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from ._validate import check_curve, parse_window
+from .models import MODELS, make_model
+from .slope import LocalSlope, Window, local_slope, propose_windows
+
+__all__ = ["ModelFit", "Comparison", "fit_model", "compare_models", "FitError"]
+
+
+class FitError(RuntimeError):
+    """A fit that could not be carried out (named model, reason)."""
+
+
+@dataclass
+class ModelFit:
+    """One model fitted to one window of one curve.
+
+    ``params`` maps name -> (value, stderr); stderr is nan when the covariance could not be
+    estimated and 0 for fixed parameters (listed in ``fixed``).  ``correl`` maps
+    (name1, name2) -> correlation coefficient for varying parameters.
+    """
+
+    name: str
+    formula: str
+    params: dict[str, tuple[float, float]]
+    fixed: tuple[str, ...]
+    correl: dict[tuple[str, str], float]
+    ndata: int
+    nvarys: int
+    chisqr: float
+    redchi: float
+    aic: float
+    bic: float
+    success: bool
+    message: str
+    t: np.ndarray = field(repr=False)
+    R: np.ndarray = field(repr=False)
+    best_fit: np.ndarray = field(repr=False)
+    residual: np.ndarray = field(repr=False)        # data - model, in the fitting space
+    norm_residual: np.ndarray = field(repr=False)   # residual / sigma (or / noise estimate)
+    space: str = "log"
+    warnings: list[str] = field(default_factory=list)
+    delta_aic: float = float("nan")
+    delta_bic: float = float("nan")
+    akaike_weight: float = float("nan")
+    model: Any = field(default=None, repr=False)
+    lmfit_result: Any = field(default=None, repr=False)
+    lam: Any = field(default=None, repr=False)
+
+    @property
+    def dof(self) -> int:
+        return self.ndata - self.nvarys
+
+    def value(self, name):
+        return self.params[name][0]
+
+    def stderr(self, name):
+        return self.params[name][1]
+
+    def eval_R(self, t, lam=None):
+        """The fitted radius at times t (any t > 0, also far outside the window)."""
+        kw = {}
+        if MODELS.get(self.name) and MODELS[self.name].needs_lam:
+            kw["lam"] = self.lam if lam is None else lam
+        return self.model.eval_R(self.lmfit_result.params, t=np.asarray(t, float), **kw)
+
+    def log_slope(self, t, lam=None):
+        """d ln R / d ln t of the fitted model."""
+        kw = {}
+        if MODELS.get(self.name) and MODELS[self.name].needs_lam:
+            kw["lam"] = self.lam if lam is None else lam
+        return self.model.log_slope(self.lmfit_result.params, np.asarray(t, float), **kw)
+
+    def to_dict(self):
+        def f(x):
+            x = float(x)
+            return x if math.isfinite(x) else None
+
+        return {
+            "name": self.name, "formula": self.formula, "space": self.space,
+            "success": self.success, "message": self.message, "warnings": self.warnings,
+            "ndata": self.ndata, "nvarys": self.nvarys, "dof": self.dof,
+            "chisqr": f(self.chisqr), "redchi": f(self.redchi), "aic": f(self.aic),
+            "bic": f(self.bic), "delta_aic": f(self.delta_aic),
+            "delta_bic": f(self.delta_bic), "akaike_weight": f(self.akaike_weight),
+            "params": {k: {"value": f(v), "stderr": f(e), "fixed": k in self.fixed}
+                       for k, (v, e) in self.params.items()},
+            "correl": [{"a": a, "b": b, "rho": f(r)} for (a, b), r in self.correl.items()],
+            "t": self.t.tolist(), "R": self.R.tolist(),
+            "best_fit_R": self.best_fit.tolist(),
+            "residual": self.residual.tolist(), "norm_residual": self.norm_residual.tolist(),
+        }
+
+
+def _information(chisqr, n, k, known_sigma):
+    if known_sigma:
+        m2logl = chisqr
+    else:
+        m2logl = n * math.log(max(chisqr, 1e-300) / n)
+    return m2logl + 2 * k, m2logl + k * math.log(n)
+
+
+def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
+              _checked=False):
+    """Fit one model (registry name or a Model from :func:`fitting.make_model`) to the points
+    of (t, R, sigma) inside ``window``; returns a :class:`ModelFit`.
+
+    Raises ValueError for bad input, an unknown model, or a window holding no more points
+    than the model has free parameters; FitError if the minimiser itself fails.
+    """
+    if not _checked:
+        t, R, sigma = check_curve(t, R, sigma)
+    if isinstance(model, str):
+        name = model
+        model = make_model(model, d=d, space=space)
+    else:
+        name = getattr(model, "registry_name", model.name)
+        space = model.space
+    spec = MODELS.get(name)
+    needs_lam = spec.needs_lam if spec else "lam" in model.independent_vars
+    lo, hi = parse_window(window)
+    m = (t >= lo) & (t <= hi)
+    lam_w = None
+    if needs_lam:
+        if lam is None:
+            raise ValueError(f"model {name!r} needs lam (Lambda, a number or one per point)")
+        lam_a = np.broadcast_to(np.asarray(lam, float), t.shape)
+        if not np.all(np.isfinite(lam_a) & (lam_a > 0)):
+            raise ValueError("lam must be positive and finite")
+        lam_w = np.array(lam_a[m])
+    tw, Rw = t[m], R[m]
+    sw = None if sigma is None else sigma[m]
+    params = model.make_params()
+    nvarys = sum(1 for p in params.values() if p.vary and not p.expr)
+    if tw.size <= nvarys:
+        where = "the data" if window is None else f"the window {lo:g}:{hi:g}"
+        raise ValueError(f"model {name!r} has {nvarys} free parameters but {where} holds "
+                         f"{tw.size} points; need at least {nvarys + 1}")
+    data = np.log(Rw) if space == "log" else Rw
+    weights = None if sw is None else (Rw / sw if space == "log" else 1.0 / sw)
+    kw = {"t": tw}
+    if needs_lam:
+        kw["lam"] = lam_w
+    try:
+        with np.errstate(all="ignore"):
+            pars = model.guess(data, sigma=sw, **kw)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                res = model.fit(data, pars, weights=weights, scale_covar=sw is None,
+                                max_nfev=4000, **kw)
+    except ValueError as exc:
+        raise FitError(f"model {name!r}: fit failed ({exc})") from None
+    except Exception as exc:  # pragma: no cover - a minimiser crash is reported, not raised
+        raise FitError(f"model {name!r}: fit failed ({type(exc).__name__}: {exc})") from None
+    notes = []
+    out = {}
+    fixed = []
+    for pname, p in res.params.items():
+        if not p.vary or p.expr:
+            fixed.append(pname)
+            out[pname] = (float(p.value), 0.0)
+        else:
+            err = p.stderr
+            out[pname] = (float(p.value), float("nan") if err is None else float(err))
+    if not res.errorbars:
+        notes.append("covariance matrix could not be estimated (parameter at a bound or "
+                     "not constrained by the data); stderr is nan")
+    correl = {}
+    free = [k for k in res.params if k not in fixed]
+    for i, a in enumerate(free):
+        for b in free[i + 1:]:
+            rho = (res.params[a].correl or {}).get(b)
+            if rho is not None:
+                correl[(a, b)] = float(rho)
+    for pname in free:
+        p = res.params[pname]
+        tol = 1e-6 * max(1e-3, abs(p.value))
+        if (np.isfinite(p.min) and p.value - p.min <= tol) or \
+                (np.isfinite(p.max) and p.max - p.value <= tol):
+            notes.append(f"parameter {pname} is at its bound")
+    n, k = tw.size, res.nvarys
+    chisqr = float(res.chisqr)
+    aic, bic = _information(chisqr, n, k, sw is not None)
+    best = np.asarray(res.best_fit, float)
+    resid = data - best
+    if sw is not None:
+        norm = resid * weights
+    else:
+        scale = math.sqrt(chisqr / max(n - k, 1))
+        norm = resid / scale if scale > 0 else resid
+    best_R = np.exp(best) if space == "log" else best
+    return ModelFit(
+        name=name, formula=model.formula, params=out, fixed=tuple(fixed), correl=correl,
+        ndata=n, nvarys=k, chisqr=chisqr, redchi=chisqr / max(n - k, 1), aic=aic, bic=bic,
+        success=bool(res.success), message=str(res.message), t=tw, R=Rw, best_fit=best_R,
+        residual=resid, norm_residual=np.asarray(norm, float), space=space, warnings=notes,
+        model=model, lmfit_result=res, lam=lam_w)
+
+
+class Comparison(Sequence):
+    """Results of :func:`compare_models`: indexable by position or model name."""
+
+    def __init__(self, fits, t, R, sigma, window, d, space, slope, windows, label="", meta=None):
+        self.fits = list(fits)
+        self.t, self.R, self.sigma = t, R, sigma
+        self.window = window
+        self.d = d
+        self.space = space
+        self.local_slope: LocalSlope = slope
+        self.proposed_windows: list[Window] = windows
+        self.label = label
+        self.meta = dict(meta or {})
+        finite = [f.aic for f in self.fits if math.isfinite(f.aic)]
+        if finite:
+            amin = min(finite)
+            bmin = min(f.bic for f in self.fits if math.isfinite(f.bic))
+            rel = np.array([math.exp(-0.5 * (f.aic - amin)) if math.isfinite(f.aic) else 0.0
+                            for f in self.fits])
+            rel = rel / rel.sum()
+            for f, wgt in zip(self.fits, rel):
+                f.delta_aic = f.aic - amin
+                f.delta_bic = f.bic - bmin
+                f.akaike_weight = float(wgt)
+
+    def __len__(self):
+        return len(self.fits)
+
+    def __getitem__(self, key):
+        if isinstance(key, str):
+            for f in self.fits:
+                if f.name == key:
+                    return f
+            raise KeyError(f"no model {key!r} in this comparison; have "
+                           f"{', '.join(f.name for f in self.fits)}")
+        return self.fits[key]
+
+    @property
+    def names(self):
+        return [f.name for f in self.fits]
+
+    @property
+    def best(self) -> ModelFit:
+        """The model with the lowest AIC."""
+        return min(self.fits, key=lambda f: f.aic)
+
+    # ------------------------------------------------------------------ output
+    def table(self) -> str:
+        """A plain-text table for the terminal."""
+        lo, hi = self.window
+        head = [f"{self.label or 'curve'}: {self.t.size} points, t in "
+                f"[{self.t[0]:.4g}, {self.t[-1]:.4g}], window "
+                f"{'all' if lo <= 0 and not math.isfinite(hi) else f'{lo:.4g}:{hi:.4g}'}, d = {self.d:g}, "
+                f"fit in {'ln R' if self.space == 'log' else 'R'}, "
+                f"{'weighted by sigma_R' if self.sigma is not None else 'unweighted'}"]
+        rows = [("model", "n", "k", "chi2_red", "AIC", "dAIC", "BIC", "dBIC", "w_AIC",
+                 "parameters (value +- 1 sigma)")]
+        for f in self.fits:
+            ps = ", ".join(_fmt_param(k, v, e, k in f.fixed) for k, (v, e) in f.params.items())
+            rows.append((f.name, str(f.ndata), str(f.nvarys), f"{f.redchi:.3g}",
+                         f"{f.aic:.2f}", f"{f.delta_aic:.2f}", f"{f.bic:.2f}",
+                         f"{f.delta_bic:.2f}", f"{f.akaike_weight:.3f}", ps))
+        widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+        lines = head + ["  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+        lines.insert(2, "  ".join("-" * w for w in widths))
+        for f in self.fits:
+            extra = []
+            if f.correl:
+                extra.append("correlations " + ", ".join(
+                    f"{a}/{b} {r:+.3f}" for (a, b), r in f.correl.items()))
+            extra += f.warnings
+            if not f.success:
+                extra.append(f"minimiser: {f.message}")
+            if extra:
+                lines.append(f"  {f.name}: " + "; ".join(extra))
+        lines.append(f"  preferred by AIC: {self.best.name}")
+        if self.local_slope.slope.size:
+            ls = self.local_slope
+            lines.append("  local slope d ln R/d ln t: " + ", ".join(
+                f"{tt:.3g}: {s:.3f}+-{e:.3f}" for tt, s, e in
+                zip(ls.t[::2], ls.slope[::2], ls.err[::2])))
+        if self.proposed_windows:
+            lines.append("  proposed windows: " + "; ".join(
+                f"{w.label} {w.spec}" for w in self.proposed_windows))
+        return "\n".join(lines)
+
+    def summary(self) -> dict:
+        """A small JSON-able summary (no per-point arrays)."""
+        return {
+            "label": self.label, "n": int(self.t.size), "window": list(self.window),
+            "d": self.d, "best": self.best.name,
+            "models": {f.name: {"aic": f.aic, "bic": f.bic, "redchi": f.redchi,
+                                "delta_aic": f.delta_aic,
+                                "params": {k: list(v) for k, v in f.params.items()}}
+                       for f in self.fits},
+        }
+
+    def to_dict(self) -> dict:
+        lo, hi = self.window
+        return {
+            "label": self.label, "meta": self.meta, "d": self.d, "space": self.space,
+            "window": {"t_min": lo, "t_max": hi if math.isfinite(hi) else None},
+            "data": {"t": self.t.tolist(), "R": self.R.tolist(),
+                     "sigma_R": None if self.sigma is None else self.sigma.tolist()},
+            "best_by_aic": self.best.name,
+            "models": [f.to_dict() for f in self.fits],
+            "local_slope": self.local_slope.to_dict(),
+            "proposed_windows": [w.to_dict() for w in self.proposed_windows],
+            "conventions": ("AIC = chi2 + 2k with sigma given, n ln(chi2/n) + 2k without; "
+                            "k = number of varying parameters"),
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=1, allow_nan=False, default=_json_default)
+
+    def to_csv(self) -> str:
+        """Long-format CSV: one row per (model, parameter) with the model's statistics."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["dataset", "model", "ndata", "nvarys", "chisqr", "redchi", "aic", "bic",
+                    "delta_aic", "delta_bic", "akaike_weight", "parameter", "value", "stderr",
+                    "fixed"])
+        for f in self.fits:
+            for k, (v, e) in f.params.items():
+                w.writerow([self.label, f.name, f.ndata, f.nvarys, f"{f.chisqr:.10g}",
+                            f"{f.redchi:.10g}", f"{f.aic:.10g}", f"{f.bic:.10g}",
+                            f"{f.delta_aic:.10g}", f"{f.delta_bic:.10g}",
+                            f"{f.akaike_weight:.6g}", k, f"{v:.10g}", f"{e:.10g}",
+                            int(k in f.fixed)])
+        return buf.getvalue()
+
+    def write(self, out_dir, stem=None, figure=True) -> dict[str, Path]:
+        """Write <stem>.csv, <stem>.json and (figure=True) <stem>.png/.pdf into out_dir."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        stem = stem or _slug(self.label or "curve")
+        paths = {"csv": out / f"{stem}.csv", "json": out / f"{stem}.json"}
+        paths["csv"].write_text(self.to_csv())
+        paths["json"].write_text(self.to_json())
+        if figure:
+            from .plotting import save_comparison_figure
+
+            paths.update(save_comparison_figure(self, out / stem))
+        return paths
+
+
+def _json_default(o):
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o).__name__)
+
+
+def _slug(s):
+    keep = "".join(c if c.isalnum() or c in "-_." else "_" for c in s)
+    return keep.strip("_") or "curve"
+
+
+def _fmt_param(k, v, e, fixed):
+    if fixed:
+        return f"{k}={v:.4g} (fixed)"
+    if not math.isfinite(e):
+        return f"{k}={v:.4g} +- ?"
+    return f"{k}={v:.4g}+-{e:.2g}"
+
+
+def compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=None, d=2,
+                   space="log", lam=None, label="", meta=None, slope_width=0.3):
+    """Fit several models to the same curve and window and compare them.
+
+    Parameters
+    ----------
+    t, R : times and radii (positive, finite, t strictly increasing).
+    sigma : optional 1-sigma errors of R (scalar or one per point); weights the fit.
+    models : registry names (see ``fitting.MODELS``) or a comma-separated string.
+    window : None (all data), ``(t_min, t_max)``, ``"t_min:t_max"`` or ``"auto"`` (the
+        widest power-law window of :func:`fitting.propose_windows`).
+    d : dimension (BCK's exponent d/2, the exponents 1/(d+1) and 2/(d+2)).
+    space : "log" (fit ln R, default) or "linear".
+    lam : Lambda for the ``ambient`` model.
+
+    Returns a :class:`Comparison` (a sequence of :class:`ModelFit` with ``.name``, ``.aic``,
+    ``.bic``, ``.redchi``, ``.params`` name -> (value, stderr), ...).
+    """
+    t, R, sigma = check_curve(t, R, sigma)
+    if isinstance(models, str):
+        models = [m.strip() for m in models.split(",") if m.strip()]
+    models = list(models)
+    if not models:
+        raise ValueError("models is empty; choose from " + ", ".join(MODELS))
+    for m in models:
+        if isinstance(m, str) and m not in MODELS:
+            raise ValueError(f"unknown model {m!r}; choose from {', '.join(MODELS)}")
+    windows = propose_windows(t, R, sigma)
+    if isinstance(window, str) and window.strip().lower() == "auto":
+        pl = [w for w in windows if w.label == "power-law"]
+        window = (pl[0].t_min, pl[0].t_max) if pl else None
+    lo, hi = parse_window(window)
+    fits = [fit_model(m, t, R, sigma, window=(lo, hi), d=d, space=space, lam=lam,
+                      _checked=True) for m in models]
+    slope = local_slope(t, R, sigma, width=slope_width)
+    return Comparison(fits, t, R, sigma, (lo, hi), d, space, slope, windows, label=label,
+                      meta=meta)

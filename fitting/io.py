@@ -1,0 +1,194 @@
+"""Read curves R(t): the project's CSV + JSON sidecar, and WebPlotDigitizer's CSV export.
+
+Project format (what ``data/`` ships and what the simulator writes)::
+
+    # comment lines start with '#'
+    t,R,sigma_R
+    1.0,3.2,0.1
+    ...
+
+Column names are matched loosely ("t", "time", "t [t_s]"; "R", "radius"; "sigma_R",
+"sigma", "R_err", "dR"); a sidecar ``<same name>.json`` holds metadata (units, source,
+method, licence, ``synthetic``).  WebPlotDigitizer exports either bare "x,y" rows (one
+dataset) or, with "export all", a first row of dataset names and a second row "X,Y,X,Y,...";
+both are read, ';'-separated files with decimal commas too.  Digitized points come in click
+order, so WebPlotDigitizer curves are sorted by t on reading (``sort=False`` to keep order).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Curve", "load_curves", "load_curve", "read_metadata", "write_curve"]
+
+_T = {"t", "time", "x"}
+_R = {"r", "radius", "y", "r(t)"}
+_S = {"sigma_r", "sigma", "r_err", "err", "dr", "sigmar", "error", "yerr", "sigma_y"}
+
+
+@dataclass
+class Curve:
+    """One curve: arrays t, R, optional sigma (of R), a name and metadata."""
+
+    t: np.ndarray
+    R: np.ndarray
+    sigma: np.ndarray | None = None
+    name: str = ""
+    meta: dict = field(default_factory=dict)
+    fmt: str = "project"
+
+    @property
+    def synthetic(self) -> bool:
+        return bool(self.meta.get("synthetic", False))
+
+
+def _norm(name):
+    name = name.strip().strip('"').lower()
+    name = re.split(r"[\s\[\(/]", name, maxsplit=1)[0] if name else name
+    return name
+
+
+def _is_number(s):
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+def _rows(text):
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        return [], ","
+    delim = ";" if any(";" in ln for ln in lines[:5]) else ("\t" if "\t" in lines[0] else ",")
+    rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
+    if delim == ";":  # locale with decimal commas
+        rows = [[c.replace(",", ".") for c in r] for r in rows]
+    return [[c.strip() for c in r] for r in rows], delim
+
+
+def read_metadata(path) -> dict:
+    """The JSON sidecar of a CSV (same stem, .json), or {} if there is none."""
+    side = Path(path).with_suffix(".json")
+    if side.exists():
+        with open(side) as fh:
+            return json.load(fh)
+    return {}
+
+
+def _floats(col, path, what):
+    out = []
+    for i, c in enumerate(col):
+        if c == "":
+            out.append(np.nan)
+            continue
+        try:
+            out.append(float(c))
+        except ValueError:
+            raise ValueError(f"{path}: {what} row {i + 1}: {c!r} is not a number") from None
+    return np.array(out, dtype=float)
+
+
+def load_curves(path, sort=None) -> list[Curve]:
+    """All curves in a CSV file (one for the project format, one per WebPlotDigitizer
+    dataset).  ``sort`` (default: True for WebPlotDigitizer, False otherwise) sorts by t."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"no such data file: {path}")
+    rows, _ = _rows(path.read_text())
+    if not rows:
+        raise ValueError(f"{path}: no data rows")
+    meta = read_metadata(path)
+    first = rows[0]
+    curves = []
+    if all(_is_number(c) for c in first if c != ""):
+        # WebPlotDigitizer, one dataset, bare "x,y"
+        data = [r for r in rows if any(c for c in r)]
+        if any(len(r) < 2 for r in data):
+            raise ValueError(f"{path}: expected two columns x,y in every row")
+        t = _floats([r[0] for r in data], path, "x")
+        R = _floats([r[1] for r in data], path, "y")
+        curves.append(Curve(t, R, None, path.stem, dict(meta), "webplotdigitizer"))
+        fmt = "webplotdigitizer"
+    elif len(rows) > 1 and all(_norm(c) in ("x", "y") for c in rows[1] if c) and \
+            not any(_norm(c) in (_T | _R) - {"x", "y"} for c in first if c):
+        # WebPlotDigitizer "export all": names row, X/Y row, data
+        names, body = first, rows[2:]
+        fmt = "webplotdigitizer"
+        for j in range(0, len(rows[1]) - 1, 2):
+            col_t = [r[j] if j < len(r) else "" for r in body]
+            col_R = [r[j + 1] if j + 1 < len(r) else "" for r in body]
+            t = _floats(col_t, path, f"column {j + 1}")
+            R = _floats(col_R, path, f"column {j + 2}")
+            keep = ~(np.isnan(t) & np.isnan(R))
+            name = names[j] if j < len(names) and names[j] else f"{path.stem}_{j // 2 + 1}"
+            curves.append(Curve(t[keep], R[keep], None, name, dict(meta), fmt))
+    else:
+        fmt = "project"
+        header = [_norm(c) for c in first]
+        raw = [c.strip().lower() for c in first]
+
+        def find(names, what, required=True):
+            for i, (h, r) in enumerate(zip(header, raw)):
+                if h in names or r in names:
+                    return i
+            if required:
+                raise ValueError(f"{path}: no {what} column in header {first}")
+            return None
+
+        it, iR = find(_T, "time (t)"), find(_R, "radius (R)")
+        iS = find(_S, "sigma", required=False)
+        body = rows[1:]
+        t = _floats([r[it] if it < len(r) else "" for r in body], path, "t")
+        R = _floats([r[iR] if iR < len(r) else "" for r in body], path, "R")
+        S = None if iS is None else _floats([r[iS] if iS < len(r) else "" for r in body],
+                                            path, "sigma")
+        curves.append(Curve(t, R, S, meta.get("name", path.stem), dict(meta), fmt))
+    do_sort = (fmt == "webplotdigitizer") if sort is None else sort
+    if do_sort:
+        for c in curves:
+            o = np.argsort(c.t, kind="stable")
+            c.t, c.R = c.t[o], c.R[o]
+            if c.sigma is not None:
+                c.sigma = c.sigma[o]
+    return curves
+
+
+def load_curve(path, dataset=None, sort=None) -> Curve:
+    """One curve from a CSV; ``dataset`` (name or index) picks one of several."""
+    curves = load_curves(path, sort=sort)
+    if dataset is None:
+        if len(curves) > 1:
+            raise ValueError(f"{path} holds {len(curves)} datasets "
+                             f"({', '.join(c.name for c in curves)}); pass dataset=")
+        return curves[0]
+    if isinstance(dataset, int):
+        return curves[dataset]
+    for c in curves:
+        if c.name == dataset:
+            return c
+    raise ValueError(f"{path}: no dataset {dataset!r}; have "
+                     f"{', '.join(c.name for c in curves)}")
+
+
+def write_curve(path, t, R, sigma=None, meta=None, fmt="%.6g", header_comment=None):
+    """Write the project CSV (and a JSON sidecar if meta is given); deterministic bytes."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lines = []
+    if header_comment:
+        lines += [f"# {ln}" for ln in header_comment.splitlines()]
+    lines.append("t,R" + (",sigma_R" if sigma is not None else ""))
+    for i in range(len(t)):
+        row = [fmt % t[i], fmt % R[i]] + ([fmt % sigma[i]] if sigma is not None else [])
+        lines.append(",".join(row))
+    path.write_text("\n".join(lines) + "\n")
+    if meta is not None:
+        path.with_suffix(".json").write_text(json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    return path

@@ -1,0 +1,165 @@
+"""All matplotlib use of the fitting package lives here.
+
+Plot functions take ``ax=None`` and return the Axes they drew on; with ``ax=None`` a new
+Figure (Agg canvas, no pyplot state, never shown) is made.  Reference lines of slope 1/3 and
+0.18 follow the paper's comparison figure.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["new_figure", "plot_fits", "plot_residuals", "plot_local_slope",
+           "plot_comparison", "save_comparison_figure", "plot_collapse"]
+
+_COLORS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8"]
+
+
+def new_figure(nrows=1, ncols=1, figsize=(5, 4), **kw):
+    """A Figure with an Agg canvas (no global pyplot state) and its axes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nrows, ncols, squeeze=False, **kw)
+    return fig, axes
+
+
+def _ax(ax):
+    if ax is None:
+        _, axes = new_figure()
+        return axes[0, 0]
+    return ax
+
+
+def _synthetic_note(comp):
+    return " (synthetic)" if comp.meta.get("synthetic") else ""
+
+
+def plot_fits(comp, ax=None, extend=0.3):
+    """Data (with error bars if any) and every fitted model, log-log; window shaded."""
+    ax = _ax(ax)
+    t, R = comp.t, comp.R
+    if comp.sigma is not None:
+        ax.errorbar(t, R, yerr=comp.sigma, fmt="o", ms=2.5, color="k", ecolor="0.6",
+                    elinewidth=0.6, label="data" + _synthetic_note(comp), zorder=3)
+    else:
+        ax.plot(t, R, "o", ms=2.5, color="k", label="data" + _synthetic_note(comp), zorder=3)
+    lt = np.log10(t)
+    tt = np.logspace(lt[0] - extend, lt[-1] + extend, 300)
+    for i, f in enumerate(comp.fits):
+        lam = None
+        if f.lam is not None:
+            lam = float(np.asarray(f.lam).ravel()[0])
+        try:
+            yy = f.eval_R(tt, lam=lam) if lam is not None else f.eval_R(tt)
+        except Exception:  # a model that cannot be evaluated off its data is just not drawn
+            continue
+        ax.plot(tt, yy, "-", color=_COLORS[i % 9], lw=1.3,
+                label=f"{f.name} (dAIC {f.delta_aic:.1f})")
+    _shade(ax, comp)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("t")
+    ax.set_ylabel("R")
+    ax.legend(fontsize=7, frameon=False)
+    return ax
+
+
+def _shade(ax, comp):
+    lo, hi = comp.window
+    tmin, tmax = comp.t[0], comp.t[-1]
+    lo, hi = max(lo, tmin), min(hi, tmax)
+    if lo > tmin or hi < tmax:
+        ax.axvspan(lo, hi, color="0.9", zorder=0, lw=0)
+
+
+def plot_residuals(comp, ax=None):
+    """Normalised residuals (data - model)/sigma of each fit inside the window."""
+    ax = _ax(ax)
+    for i, f in enumerate(comp.fits):
+        ax.plot(f.t, f.norm_residual, ".", ms=3, color=_COLORS[i % 9], label=f.name)
+    ax.axhline(0, color="k", lw=0.6)
+    for y in (-2, 2):
+        ax.axhline(y, color="0.6", lw=0.5, ls=":")
+    ax.set_xscale("log")
+    ax.set_xlabel("t")
+    ax.set_ylabel("residual / sigma" if comp.sigma is not None else "residual / rms")
+    return ax
+
+
+def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
+    """Local slope d ln R / d ln t of the data (error bars) and of each fit; reference
+    lines at 1/3 and 0.18."""
+    ax = _ax(ax)
+    ls = comp.local_slope
+    if ls.slope.size:
+        ax.errorbar(ls.t, ls.slope, yerr=ls.err, fmt="o", ms=3, color="k", capsize=2,
+                    elinewidth=0.8, label="data", zorder=3)
+    tt = np.logspace(np.log10(comp.t[0]), np.log10(comp.t[-1]), 200)
+    for i, f in enumerate(comp.fits):
+        try:
+            lam = None if f.lam is None else float(np.asarray(f.lam).ravel()[0])
+            s = f.log_slope(tt, lam=lam) if lam is not None else f.log_slope(tt)
+        except Exception:
+            continue
+        ax.plot(tt, s, "-", color=_COLORS[i % 9], lw=1.2, label=f.name)
+    for r, c in zip(refs, ("k", "r")):
+        ax.axhline(r, color=c, lw=0.7, ls="--")
+        ax.annotate(f"{r:.3g}", (1.0, r), xycoords=("axes fraction", "data"), fontsize=7,
+                    ha="right", va="bottom", color=c)
+    _shade(ax, comp)
+    ax.set_xscale("log")
+    ax.set_xlabel("t")
+    ax.set_ylabel("d ln R / d ln t")
+    return ax
+
+
+def plot_comparison(comp, fig=None):
+    """Three panels: data and fits, residuals, local slope. Returns the Figure."""
+    if fig is None:
+        fig, axes = new_figure(3, 1, figsize=(5.5, 8.5), sharex=True)
+        axes = axes[:, 0]
+    else:
+        axes = fig.subplots(3, 1, sharex=True)
+    plot_fits(comp, axes[0])
+    plot_residuals(comp, axes[1])
+    plot_local_slope(comp, axes[2])
+    for a in axes[:2]:
+        a.set_xlabel("")
+    title = comp.label or "curve"
+    if comp.meta.get("synthetic") and "SYNTHETIC" not in title:
+        title += " [SYNTHETIC]"
+    axes[0].set_title(title, fontsize=9)
+    return fig
+
+
+def save_comparison_figure(comp, path_stem):
+    """Write <path_stem>.png and .pdf; returns {"png": path, "pdf": path}."""
+    fig = plot_comparison(comp)
+    stem = Path(path_stem)
+    out = {}
+    for ext in ("png", "pdf"):
+        p = stem.with_suffix(f".{ext}")
+        fig.savefig(p, dpi=150)
+        out[ext] = p
+    return out
+
+
+def plot_collapse(collapse, ax=None):
+    """Scaled curves R t^{-1/3} versus t Lambda^{3/2} (paper's inset of the ambient figure)
+    from :func:`fitting.collapse_curves`, with the fitted scaling function."""
+    ax = _ax(ax)
+    for i, (x, y, lam) in enumerate(zip(collapse.x, collapse.y, collapse.lams)):
+        ax.plot(x, y, ".", ms=3, color=_COLORS[i % 9], label=f"Lambda = {lam:.3g}")
+    xx = np.logspace(np.log10(min(a.min() for a in collapse.x)),
+                     np.log10(max(a.max() for a in collapse.x)), 200)
+    ax.plot(xx, collapse.f(xx), "k-", lw=1.2, label="fitted f(x)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("t Lambda^(3/2)")
+    ax.set_ylabel("R t^(-1/3)")
+    ax.legend(fontsize=7, frameon=False)
+    return ax
