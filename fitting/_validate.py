@@ -20,7 +20,7 @@ def positive_finite(name, a):
     bad = ~(np.isfinite(a) & (a > 0))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name} must be positive and finite; {name}[{i}] = {a[i]!r}"
+        raise ValueError(f"{name} must be positive and finite; {name}[{i}] = {float(a[i])!r}"
                          + (f" ({int(bad.sum())} bad entries)" if bad.sum() > 1 else ""))
 
 

@@ -171,12 +171,11 @@ def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
     if needs_lam:
         kw["lam"] = lam_w
     try:
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")
             pars = model.guess(data, sigma=sw, **kw)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                res = model.fit(data, pars, weights=weights, scale_covar=sw is None,
-                                max_nfev=4000, **kw)
+            res = model.fit(data, pars, weights=weights, scale_covar=sw is None,
+                            max_nfev=4000, **kw)
     except ValueError as exc:
         raise FitError(f"model {name!r}: fit failed ({exc})") from None
     except Exception as exc:  # pragma: no cover - a minimiser crash is reported, not raised

@@ -38,6 +38,11 @@ _SHARED_DOC = """
 """
 
 
+def _shared_doc(cls):
+    cls.__doc__ = (cls.__doc__ or "") + _SHARED_DOC
+    return cls
+
+
 # --------------------------------------------------------------------------- theory link
 def _log_y_bck(log_tau, d):
     """ln y with y = R/R0 solving exp(log_tau) = int_0^y x^{d/2} e^x dx (theory's inversion)."""
@@ -163,12 +168,13 @@ def _check_space(space):
         raise ValueError(f"space must be 'log' or 'linear', got {space!r}")
 
 
+@_shared_doc
 class BCKModel(_GrowthModel):
     """BCK law R(t) = R0 * y(t/t0; d), with t/t0 = int_0^{R/R0} x^{d/2} e^x dx.
 
     Parameters: R0 > 0 (length scale, 2/[N(1-r^2)]), t0 > 0 (time scale).  Evaluated through
     theory's ``bck_radius_from_log_tau`` with ln tau = ln t - ln t0, so t/t0 = 1e300 is fine.
-    """ + _SHARED_DOC
+    """
 
     def __init__(self, d=2, space="log", **kwargs):
         _check_space(space)
@@ -210,11 +216,12 @@ class BCKModel(_GrowthModel):
         return self._finish_guess(pars, **kws)
 
 
+@_shared_doc
 class PowerLawModel(_GrowthModel):
     """Power law R(t) = A t^alpha, alpha fixed (``alpha=1/3`` etc.) or free (``alpha=None``).
 
     Parameters: A > 0; alpha in (-1, 2) when free.
-    """ + _SHARED_DOC
+    """
 
     def __init__(self, alpha=None, space="log", **kwargs):
         _check_space(space)
@@ -270,13 +277,14 @@ def _crossover_profile(lt, lr, w, s, alpha1, grid):
     return best
 
 
+@_shared_doc
 class CrossoverModel(_GrowthModel):
     """Smooth crossover R(t) = A t^alpha1 [1 + (t/tc)^s]^{(alpha2-alpha1)/s}.
 
     Parameters: A > 0, alpha1 (fixed when ``alpha1`` is given, e.g. 1/(d+1) = 1/3),
     alpha2 in (-1, 2), tc > 0 the crossover time, s > 0 the sharpness (fixed at ``s``
     unless ``vary_s=True``).  For the late t^{1/3} -> t^0.18 crossover of the 16 mm ball.
-    """ + _SHARED_DOC
+    """
 
     def __init__(self, alpha1=None, s=2.0, vary_s=False, space="log", **kwargs):
         _check_space(space)
@@ -311,6 +319,7 @@ class CrossoverModel(_GrowthModel):
         return self._finish_guess(pars, **kws)
 
 
+@_shared_doc
 class AmbientScalingModel(_GrowthModel):
     """Ambient-temperature scaling form R(t) = t^{1/3} f(t Lambda^{3/2}),
     f(x) = A [1 + (x/xc)^s]^{(beta - 1/3)/s}, with ``lam`` (Lambda) an independent variable.
@@ -318,7 +327,7 @@ class AmbientScalingModel(_GrowthModel):
     Parameters: A > 0, xc > 0 the scaled crossover time (t_c = xc Lambda^{-3/2}), beta the
     late exponent in (-1, 2), s > 0 the sharpness (fixed unless ``vary_s``).  Curves with
     different Lambda collapse onto R t^{-1/3} versus t Lambda^{3/2}; fit them together.
-    """ + _SHARED_DOC
+    """
 
     def __init__(self, s=2.0, vary_s=False, space="log", **kwargs):
         _check_space(space)

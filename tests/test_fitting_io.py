@@ -1,0 +1,183 @@
+"""Loader (project CSV, WebPlotDigitizer exports), CLI, outputs and plots."""
+import argparse
+import json
+
+import numpy as np
+import pytest
+
+import fitting
+from fitting import cli as fcli
+from fitting.io import load_curve, load_curves, write_curve
+
+
+def test_project_csv_round_trip_with_sidecar(tmp_path):
+    t = np.array([1.0, 2.0, 4.0])
+    R = np.array([1.5, 2.25, 3.5])
+    s = np.array([0.1, 0.1, 0.2])
+    p = write_curve(tmp_path / "c.csv", t, R, s, meta={"name": "c", "synthetic": True})
+    c = load_curve(p)
+    np.testing.assert_array_equal(c.t, t)
+    np.testing.assert_array_equal(c.R, R)
+    np.testing.assert_array_equal(c.sigma, s)
+    assert c.synthetic and c.name == "c" and c.fmt == "project"
+
+
+def test_column_aliases_and_comments(tmp_path):
+    p = tmp_path / "sim.csv"
+    p.write_text("# from a simulator scene\ntime [t0],radius [sigma],R_err\n1,2,0.1\n2,3,0.1\n")
+    c = load_curve(p)
+    assert c.t.tolist() == [1, 2] and c.R.tolist() == [2, 3] and c.sigma.tolist() == [0.1, 0.1]
+
+
+def test_missing_column_is_named(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("time,foo\n1,2\n")
+    with pytest.raises(ValueError, match=r"no radius \(R\) column"):
+        load_curve(p)
+
+
+def test_non_number_cell_is_named(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("t,R\n1,2\n2,abc\n")
+    with pytest.raises(ValueError, match=r"R row 2: 'abc' is not a number"):
+        load_curve(p)
+
+
+def test_webplotdigitizer_single_dataset_is_sorted(tmp_path):
+    p = tmp_path / "wpd.csv"
+    p.write_text("10.5, 3.2\n1.25, 1.5\n3.0, 2.1\n")
+    c = load_curve(p)
+    assert c.fmt == "webplotdigitizer"
+    assert c.t.tolist() == [1.25, 3.0, 10.5]
+    assert c.R.tolist() == [1.5, 2.1, 3.2]
+    assert c.sigma is None
+
+
+def test_webplotdigitizer_export_all_with_ragged_columns(tmp_path):
+    p = tmp_path / "wpd_all.csv"
+    p.write_text("4 mm,,16 mm,\nX,Y,X,Y\n1,2,1,3\n2,2.5,2,3.8\n,,3,4.4\n")
+    cs = load_curves(p)
+    assert [c.name for c in cs] == ["4 mm", "16 mm"]
+    assert cs[0].t.tolist() == [1, 2] and cs[1].R.tolist() == [3, 3.8, 4.4]
+    with pytest.raises(ValueError, match="holds 2 datasets"):
+        load_curve(p)
+    assert load_curve(p, dataset="16 mm").t.size == 3
+
+
+def test_webplotdigitizer_semicolon_and_decimal_comma(tmp_path):
+    p = tmp_path / "wpd_de.csv"
+    p.write_text("1,5; 2,25\n3,0; 3,5\n")
+    c = load_curve(p)
+    assert c.t.tolist() == [1.5, 3.0] and c.R.tolist() == [2.25, 3.5]
+
+
+def _parser():
+    ap = argparse.ArgumentParser(prog="shock")
+    sub = ap.add_subparsers(dest="command")
+    fcli.register(sub)
+    return ap
+
+
+def test_cli_fit_one_file_writes_outputs(tmp_path, capsys):
+    data = fitting.bundled_datasets()[0]
+    args = _parser().parse_args(["fit", str(data), "--models", "bck,power13,power",
+                                 "--window", "5:", "--out", str(tmp_path)])
+    assert args.func(args) == 0
+    out = capsys.readouterr().out
+    assert "preferred by AIC" in out and "power13" in out and "synthetic" in out.lower()
+    js = list(tmp_path.glob("*.json"))
+    assert len(js) == 1
+    doc = json.loads(js[0].read_text())
+    assert [m["name"] for m in doc["models"]] == ["bck", "power13", "power"]
+    assert doc["window"]["t_min"] == 5.0 and doc["window"]["t_max"] is None
+    assert min(doc["data"]["t"]) < 5.0  # data kept whole, window applied to the fits
+    assert all(min(m["t"]) >= 5.0 for m in doc["models"])
+    assert list(tmp_path.glob("*.png")) and list(tmp_path.glob("*.pdf"))
+    assert list(tmp_path.glob("*.csv"))
+
+
+def test_cli_bad_window_is_an_error_message_not_a_traceback(tmp_path, capsys):
+    data = fitting.bundled_datasets()[0]
+    args = _parser().parse_args(["fit", str(data), "--window", "1000:2000", "-q",
+                                 "--out", str(tmp_path)])
+    assert args.func(args) == 2
+    err = capsys.readouterr().err
+    assert "error: model 'bck' has 2 free parameters" in err
+
+
+def test_cli_bundled_quiet(tmp_path, capsys):
+    args = _parser().parse_args(["fit", "--bundled", "-q", "--no-figure", "--out",
+                                 str(tmp_path)])
+    assert args.func(args) == 0
+    assert capsys.readouterr().out == ""
+    assert len(list(tmp_path.glob("*.json"))) == len(fitting.bundled_datasets())
+
+
+def test_shock_dispatcher_knows_fit():
+    shock_cli = pytest.importorskip("shock_cli")
+    try:
+        parser = shock_cli.build_parser()
+    except Exception as exc:  # another package's CLI may be mid-construction
+        pytest.skip(f"dispatcher not buildable right now: {exc}")
+    args = parser.parse_args(["fit", "--bundled", "-q"])
+    assert args.func is fcli.run_fit
+
+
+def test_compare_bundled_summaries(tmp_path):
+    summ = fitting.compare_bundled(tmp_path, quiet=True)
+    assert len(summ) == 3
+    for s in summ:
+        assert s["synthetic"] is True and "synthetic" in s["label"].lower()
+        assert set(s["models"]) >= {"bck", "power13", "power", "crossover"}
+        assert s["best"] in s["models"]
+    big = [s for s in summ if "16mm" in s["label"]][0]
+    assert big["best"] == "crossover"
+    a2, e2 = big["models"]["crossover"]["params"]["alpha2"]
+    assert abs(a2 - 0.18) < 3 * e2 + 0.02
+
+
+def test_table_csv_json_are_consistent():
+    t = np.logspace(0, 2, 25)
+    R = 2 * t ** 0.3
+    comp = fitting.compare_models(t, R * np.exp(0.01 * np.sin(7 * t)), label="x")
+    rows = comp.to_csv().strip().splitlines()
+    assert rows[0].startswith("dataset,model,ndata")
+    assert len(rows) == 1 + sum(len(f.params) for f in comp)
+    doc = json.loads(comp.to_json())
+    for f, m in zip(comp, doc["models"]):
+        assert m["aic"] == pytest.approx(f.aic)
+        assert m["params"].keys() == f.params.keys()
+    assert "chi2_red" in comp.table()
+    weights = [f.akaike_weight for f in comp]
+    assert sum(weights) == pytest.approx(1.0)
+
+
+def test_plot_functions_return_axes_and_take_ax():
+    from fitting import plotting
+
+    t = np.logspace(0, 2, 25)
+    comp = fitting.compare_models(t, 2 * t ** 0.3 * (1 + 0.01 * np.cos(t)))
+    for fn in (plotting.plot_fits, plotting.plot_residuals, plotting.plot_local_slope):
+        ax = fn(comp)
+        assert ax is not None and ax.get_xscale() == "log"
+        fig, axes = plotting.new_figure()
+        assert fn(comp, ax=axes[0, 0]) is axes[0, 0]
+    fig = plotting.plot_comparison(comp)
+    assert len(fig.axes) == 3
+
+
+def test_collapse_recovers_scaling_function():
+    lams = (1e-3, 4e-3, 1.6e-2)
+    curves = []
+    rng = np.random.default_rng(9)
+    for lam in lams:
+        t = np.logspace(1, 5.5, 40)
+        R = fitting.ambient_scaling(t, lam, 1.2, 0.8, 0.05) * np.exp(
+            0.01 * rng.standard_normal(t.size))
+        curves.append((t, R, 0.01 * R, lam))
+    col = fitting.collapse_curves(curves)
+    assert col.fit.value("xc") == pytest.approx(0.8, rel=0.1)
+    assert col.fit.value("beta") == pytest.approx(0.05, abs=0.02)
+    from fitting.plotting import plot_collapse
+
+    assert plot_collapse(col) is not None
