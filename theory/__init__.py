@@ -8,7 +8,20 @@ Conventions used by every public function
 * arguments are float64 arrays broadcast like numpy ufuncs; 0-d results are numpy scalars;
 * out-of-domain input raises ``ValueError`` naming the argument
   (``"d must be positive, got -1.0"``); limits (0, inf) are returned, never NaN.
+
+Modules: :mod:`theory.bck` (F_d and its inverse), :mod:`theory.asymptotics`
+(Eqs. radius_largetime / radius_shorttime), :mod:`theory.series` (their sympy
+derivation), :mod:`theory.scales` (t0, R0, E), :mod:`theory.sticky` (exact 1D r = 0),
+:mod:`theory.scaling` (power laws in d), :mod:`theory.cli` (``shock theory ...``).
 """
+from .asymptotics import (
+    LARGE_TIME_MAX_ORDER,
+    PAPER_LARGE_TIME_ORDER,
+    bck_radius_large_time,
+    bck_radius_short_time,
+    large_time_term_exponents,
+    short_time_coefficients,
+)
 from .bck import (
     bck_log_time,
     bck_radius,
@@ -16,11 +29,38 @@ from .bck import (
     bck_time,
     bck_time_scaled,
 )
+from .scales import BCKScales, bck_energy, bck_scales, elastic_radius, unit_ball_volume
+from .scaling import (
+    ambient_crossover_time,
+    ambient_scaling_variables,
+    crossover_time_exponent,
+    radial_momentum_exponent,
+    radial_momentum_invariant,
+    radial_momentum_radius,
+    rim_speed_exponent,
+    sedov_exponent,
+    sedov_radius,
+)
+from .sticky import (
+    sticky_1d_collision_time,
+    sticky_1d_collisions,
+    sticky_1d_collisions_continuous,
+    sticky_1d_energy,
+    sticky_1d_energy_continuum,
+    sticky_1d_radius,
+    sticky_1d_radius_continuum,
+    sticky_1d_velocity,
+)
 
 __all__ = [
-    "bck_time",
-    "bck_log_time",
-    "bck_time_scaled",
-    "bck_radius",
-    "bck_radius_from_log_tau",
+    "bck_time", "bck_log_time", "bck_time_scaled", "bck_radius", "bck_radius_from_log_tau",
+    "bck_radius_large_time", "bck_radius_short_time", "short_time_coefficients",
+    "large_time_term_exponents", "LARGE_TIME_MAX_ORDER", "PAPER_LARGE_TIME_ORDER",
+    "BCKScales", "bck_scales", "bck_energy", "elastic_radius", "unit_ball_volume",
+    "sticky_1d_collision_time", "sticky_1d_collisions", "sticky_1d_collisions_continuous",
+    "sticky_1d_radius", "sticky_1d_velocity", "sticky_1d_energy",
+    "sticky_1d_radius_continuum", "sticky_1d_energy_continuum",
+    "radial_momentum_exponent", "sedov_exponent", "rim_speed_exponent",
+    "crossover_time_exponent", "radial_momentum_radius", "sedov_radius",
+    "radial_momentum_invariant", "ambient_crossover_time", "ambient_scaling_variables",
 ]
