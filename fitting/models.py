@@ -48,10 +48,16 @@ def _log_y_bck(log_tau, d):
     """ln y with y = R/R0 solving exp(log_tau) = int_0^y x^{d/2} e^x dx (theory's inversion)."""
     import theory  # looked up at call time: theory/ is developed alongside this package
 
-    y = np.asarray(theory.bck_radius_from_log_tau(np.asarray(log_tau, dtype=float), d),
-                   dtype=float)
+    log_tau = np.asarray(log_tau, dtype=float)
+    y = np.asarray(theory.bck_radius_from_log_tau(log_tau, d), dtype=float)
     with np.errstate(divide="ignore"):
-        return np.log(y)
+        ly = np.log(y)
+    # deep in the early regime y underflows; there y = [(d+2) tau / 2]^{2/(d+2)} exactly
+    # to relative O(tau^{2/(d+2)}), so ln y is taken from that instead of -inf
+    early = log_tau < -600.0
+    if np.any(early):
+        ly = np.where(early, 2.0 / (d + 2.0) * (np.log((d + 2.0) / 2.0) + log_tau), ly)
+    return ly
 
 
 # --------------------------------------------------------------------------- plain functions

@@ -142,3 +142,13 @@ def test_ambient_scaling_form_collapses():
         vals.append(fitting.ambient_scaling(t, lam, 1.3, 0.5, 0.1) * t ** (-1 / 3))
     np.testing.assert_allclose(vals[0], vals[1], rtol=1e-12)
     np.testing.assert_allclose(vals[0], vals[2], rtol=1e-12)
+
+
+@pytest.mark.parametrize("d", [1, 2, 3])
+def test_bck_log_is_continuous_where_the_early_asymptote_takes_over(d):
+    """Below ln tau = -600 ln y comes from the exact early-time power law; it must join the
+    inversion smoothly (slope 2/(d+2) in ln tau on both sides)."""
+    lt = np.array([-600.2, -600.1, -599.9, -599.8])
+    ly = fitting.log_bck(np.exp(lt / 2), 1.0, np.exp(-lt / 2), d)  # ln t - ln t0 = lt
+    np.testing.assert_allclose(np.diff(ly) / np.diff(lt), 2 / (d + 2), rtol=1e-6)
+    assert np.isfinite(fitting.log_bck(1e-300, 1.0, 1e300, d))
