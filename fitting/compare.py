@@ -25,7 +25,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -225,10 +225,12 @@ def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
         model=model, lmfit_result=res, lam=lam_w)
 
 
-class Comparison(Sequence):
-    """Results of :func:`compare_models`: indexable by position or model name."""
+class Comparison(list):
+    """Results of :func:`compare_models`: a list of :class:`ModelFit` (one per model, in
+    the order asked), also indexable by model name, with the data and the writers."""
 
     def __init__(self, fits, t, R, sigma, window, d, space, slope, windows, label="", meta=None):
+        super().__init__(fits)
         self.fits = list(fits)
         self.t, self.R, self.sigma = t, R, sigma
         self.window = window
@@ -250,9 +252,6 @@ class Comparison(Sequence):
                 f.delta_bic = f.bic - bmin
                 f.akaike_weight = float(wgt)
 
-    def __len__(self):
-        return len(self.fits)
-
     def __getitem__(self, key):
         if isinstance(key, str):
             for f in self.fits:
@@ -260,7 +259,7 @@ class Comparison(Sequence):
                     return f
             raise KeyError(f"no model {key!r} in this comparison; have "
                            f"{', '.join(f.name for f in self.fits)}")
-        return self.fits[key]
+        return super().__getitem__(key)
 
     @property
     def names(self):

@@ -181,3 +181,18 @@ def test_collapse_recovers_scaling_function():
     from fitting.plotting import plot_collapse
 
     assert plot_collapse(col) is not None
+
+
+def test_compare_models_returns_one_result_per_model_in_order():
+    t = np.logspace(0, 2, 25)
+    comp = fitting.compare_models(t, 2 * t ** 0.3 * (1 + 0.01 * np.cos(t)),
+                                  models=("power", "bck", "power13"))
+    assert isinstance(comp, list) and len(comp) == 3
+    assert [r.name for r in comp] == ["power", "bck", "power13"]
+    assert comp["bck"] is comp[1]
+    for r in comp:
+        assert set(r.params) >= ({"A"} if r.name.startswith("power") else {"R0", "t0"})
+        assert all(len(v) == 2 for v in r.params.values())
+        assert np.isfinite([r.aic, r.bic, r.redchi]).all()
+    with pytest.raises(KeyError, match="no model 'energy'"):
+        comp["energy"]
