@@ -281,6 +281,8 @@ def _validate_configuration(positions, velocities, box, walls):
         raise ValueError(f"box must be a number, got {box!r}") from None
     if not (math.isfinite(box) and box > 0):
         raise ValueError(f"box must be positive and finite, got {box}")
+    if not walls and box <= 3.0:
+        raise ValueError(f"a periodic box must be longer than 3 diameters, got box={box}")
     pos = np.array(positions, dtype=np.float64)
     vel = np.array(velocities, dtype=np.float64)
     if pos.ndim == 1:
