@@ -76,7 +76,7 @@ class Engine:
 
     def __init__(self, positions, velocities, box, *, restitution=1.0, delta=0.0,
                  walls=False, cell_size=1.0, rebase_interval=1024.0,
-                 effects: EffectSettings | None = None, collapse_count=1000,
+                 effects: EffectSettings | None = None, collapse_count=100_000,
                  collapse_gap=1e-12):
         pos, vel, box = _validate_configuration(positions, velocities, box, walls)
         self.squeeze = np.asarray(positions).ndim == 1

@@ -221,17 +221,17 @@ def test_stationary_particles_schedule_nothing():
 
 
 def test_inelastic_collapse_is_detected_not_a_hang():
-    # a rod hits a touching chain of 20 with r = 0.5 and no velocity scale: an endless
+    # a rod hits a touching chain of 20 with r = 0.3 and no velocity scale: an endless
     # cascade of zero-time collisions inside the chain
     pos = np.r_[0.0, 2.0 + np.arange(20.0)] + 10.0
     vel = np.zeros(21)
     vel[0] = 1.0
-    e = Engine(pos, vel, 100.0, restitution=0.5, delta=0.0)
+    e = Engine(pos, vel, 100.0, restitution=0.3, delta=0.0)
     with pytest.raises(InelasticCollapseError, match="delta > 0"):
         e.run_until(10.0)
     assert e.time == pytest.approx(1.0)
     # the same with a velocity scale runs to the end and conserves momentum
-    e = Engine(pos, vel, 100.0, restitution=0.5, delta=1e-3)
+    e = Engine(pos, vel, 100.0, restitution=0.3, delta=1e-3)
     e.run_until(10.0)
     assert e.time == 10.0
     assert e.velocities.sum() == pytest.approx(1.0, rel=1e-12)

@@ -1,0 +1,76 @@
+"""`shock simulate`: run a scene file and write one self-describing output file."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(sub) -> None:
+    p = sub.add_parser("simulate", help="run a scene (TOML) and write results (npz + json)",
+                       description="Run every seed of a scene and write the ensemble "
+                       "(per-run series, mean, standard error) to OUT.npz + OUT.json. "
+                       "Times are in units of t_c = 1/(v0 n^(1/d)), lengths in diameters.")
+    p.add_argument("scene", help="scene file (TOML); see data/scenes/")
+    p.add_argument("-o", "--out", required=True, help="output path (.npz; .json beside it)")
+    p.add_argument("--seed", type=int, action="append",
+                   help="run only this seed (repeatable); default: the scene's seeds")
+    p.add_argument("--workers", type=int, default=None, help="local processes (default: cores)")
+    p.add_argument("--executor", default=None,
+                   help="'local' (default), 'serial', or dask://HOST:PORT (needs dask)")
+    p.add_argument("--checkpoint", default=None,
+                   help="checkpoint file (single seed only); with --resume, continue it")
+    p.add_argument("--resume", action="store_true", help="continue from --checkpoint")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_simulate)
+
+
+def make_executor(spec: str | None, workers: int | None):
+    """A concurrent.futures-style executor from a CLI spec (None: local processes)."""
+    if spec in (None, "local"):
+        return None
+    if spec == "serial":
+        return "serial"
+    if spec.startswith("dask://"):
+        try:
+            from dask.distributed import Client
+        except ImportError as exc:
+            raise SystemExit("--executor dask://... needs the optional dependency "
+                             "dask[distributed]: pip install 'granular-shock[dask]'") from exc
+        return Client(spec[len("dask://"):]).get_executor()
+    raise SystemExit(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
+
+
+def _simulate(args) -> int:
+    from .run import EnsembleResult, run_ensemble, run_scene, write_result
+    from .scene import Scene
+
+    try:
+        scene = Scene.load(args.scene)
+    except (ValueError, OSError) as exc:
+        print(f"shock simulate: {exc}", file=sys.stderr)
+        return 2
+    if args.seed:
+        scene = scene.replace(seeds=tuple(args.seed))
+    progress = not args.quiet and sys.stderr.isatty()
+    if args.checkpoint:
+        if len(scene.seeds) != 1:
+            print("shock simulate: --checkpoint needs exactly one seed (use --seed)",
+                  file=sys.stderr)
+            return 2
+        run = run_scene(scene, scene.seeds[0], progress=progress, checkpoint=args.checkpoint,
+                        resume=args.resume)
+        result = EnsembleResult(scene, [run])
+    else:
+        ex = make_executor(args.executor, args.workers)
+        if ex == "serial":
+            result = run_ensemble(scene, max_workers=1, progress=progress)
+        else:
+            result = run_ensemble(scene, executor=ex, max_workers=args.workers,
+                                  progress=progress)
+    path = write_result(result, args.out)
+    status = result.meta["status"]
+    if not args.quiet:
+        print(f"{status}: {len(result.runs)} run(s) of scene {scene.name!r} -> {path} "
+              f"(+ {Path(path).with_suffix('.json').name})")
+    return 0 if status == "complete" else 130

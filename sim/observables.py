@@ -1,0 +1,97 @@
+"""Observables recorded at sample times. Each is computed only if a scene asks for it.
+
+Definitions (positions relative to the impulse point, minimum image in a periodic box;
+"moving" = particles that have been set in motion, i.e. took part in a collision or
+carried the impulse, excluding particles removed by hopping; lengths in diameters,
+velocities in units of v0, mass 1):
+
+radius            mean distance <|r|> of the moving particles           (diameters)
+radius_rms        sqrt(<|r|^2>) over the moving particles                (diameters)
+radius_front      mean distance of the outer 10% of the moving particles (diameters)
+moving            number of moving particles
+radial_momentum   sum over moving particles of v . r_hat                (m v0)
+energy            kinetic energy sum of v^2 / 2 over all particles        (m v0^2)
+collisions        cumulative pair collisions
+delta_rule        cumulative collisions made elastic by the low-speed rule
+removed           cumulative particles removed by hopping
+
+Derived from the above after a run (``derived``):
+collisions_per_distance  N(t) = 2 dC / (M dR): collisions per moving particle per unit
+                         distance travelled by the front, between consecutive samples
+                         (C collisions, M moving particles, R the mean radius)
+N_times_R               N(t) * R(t)
+delta_share             delta_rule / collisions
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# name -> needs what: "geometry" (positions of moving particles) or "counter"
+OBSERVABLES = {
+    "radius": "geometry",
+    "radius_rms": "geometry",
+    "radius_front": "geometry",
+    "moving": "counter",
+    "radial_momentum": "geometry",
+    "energy": "velocity",
+    "collisions": "counter",
+    "delta_rule": "counter",
+    "removed": "counter",
+}
+
+
+def measure(engine, t_engine, centre, box, names, periodic=True) -> dict:
+    """The requested observables at engine time `t_engine` (no state is changed)."""
+    out = {}
+    need_geom = any(OBSERVABLES[n] == "geometry" for n in names)
+    if need_geom:
+        ids = engine.moving_ids
+        flags = engine.s["flags"]
+        ids = ids[(flags[ids] & engine.k.FL_REMOVED) == 0]
+        x = engine.positions(t_engine, wrap=False)
+        x = x.reshape(len(x), -1)[ids] - centre
+        if periodic:
+            x -= box * np.round(x / box)
+        r = np.sqrt(np.sum(x * x, axis=1))
+        v = engine.s["vel"][ids]
+        if "radius" in names:
+            out["radius"] = float(r.mean()) if r.size else 0.0
+        if "radius_rms" in names:
+            out["radius_rms"] = float(np.sqrt(np.mean(r * r))) if r.size else 0.0
+        if "radius_front" in names:
+            if r.size:
+                k = max(1, r.size // 10)
+                out["radius_front"] = float(np.mean(np.partition(r, r.size - k)[-k:]))
+            else:
+                out["radius_front"] = 0.0
+        if "radial_momentum" in names:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                rhat = np.where(r[:, None] > 0, x / r[:, None], 0.0)
+            out["radial_momentum"] = float(np.sum(v * rhat))
+    if "energy" in names:
+        out["energy"] = float(0.5 * np.sum(engine.s["vel"] ** 2))
+    for n, c in (("moving", "moving"), ("collisions", "collisions"),
+                 ("delta_rule", "delta_rule"), ("removed", "removed")):
+        if n in names:
+            out[n] = engine.counter(c)
+    return out
+
+
+def derived(series: dict) -> dict:
+    """Observables derived from recorded series (see the module docstring)."""
+    out = {}
+    if {"collisions", "moving", "radius"} <= set(series):
+        c = np.asarray(series["collisions"], float)
+        m = np.asarray(series["moving"], float)
+        r = np.asarray(series["radius"], float)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            n = np.full(c.shape, np.nan)
+            n[1:] = 2.0 * np.diff(c) / (m[1:] * np.diff(r))
+        n[~np.isfinite(n)] = np.nan
+        out["collisions_per_distance"] = n
+        out["N_times_R"] = n * r
+    if {"collisions", "delta_rule"} <= set(series):
+        c = np.asarray(series["collisions"], float)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out["delta_share"] = np.where(c > 0, np.asarray(series["delta_rule"]) / c, 0.0)
+    return out

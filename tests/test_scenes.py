@@ -1,0 +1,168 @@
+"""Scenes, observables, outputs, ensembles, checkpoint/restart, CLI."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sim.run import (build_system, read_result, run_ensemble, run_scene, sample_times,
+                     write_result)
+from sim.scene import Scene
+from sim.observables import derived
+
+QUICK = dict(name="t", box=60.0, t_end=600.0, n_samples=15, seeds=(4,))
+
+
+def test_scene_toml_round_trip(tmp_path):
+    s = Scene(**QUICK, snapshot_times=(10.0,), effects={"hopping": {"kappa": 0.1}})
+    p = tmp_path / "s.toml"
+    s.save(p)
+    s2 = Scene.load(p)
+    assert s2 == s
+    s2.save(tmp_path / "s2.toml")
+    assert Scene.load(tmp_path / "s2.toml") == s
+    assert s2.effects["hopping"] == {"kappa": 0.1, "every": 100}
+
+
+def test_bundled_scenes_load():
+    from pathlib import Path
+    for f in sorted(Path(__file__).parents[1].joinpath("data", "scenes").glob("*.toml")):
+        Scene.load(f)
+
+
+@pytest.mark.parametrize("text,match", [
+    ("boxx = 3\n", "boxx"),
+    ("[effects.wind]\nspeed = 1\n", "wind"),
+    ("[effects.hopping]\nkapa = 1\n", "kapa"),
+    ("observables = ['radius', 'colour']\n", "colour"),
+    ("phi = 1.5\n", "phi"),
+    ("t_first = 100.0\nt_end = 10.0\n", "t_first"),
+])
+def test_scene_errors_name_the_key(tmp_path, text, match):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    with pytest.raises(ValueError, match=match):
+        Scene.load(p)
+
+
+def test_observables_change_nothing_in_the_trajectory():
+    a = Scene(**QUICK, observables=("moving",))
+    b = Scene(**QUICK, observables=("radius", "radius_rms", "radius_front", "moving",
+                                    "radial_momentum", "energy", "collisions",
+                                    "delta_rule"), snapshot_times=(50.0, 300.0))
+    sa, sb = build_system(a, 4), build_system(b, 4)
+    for sysm, scene in ((sa, a), (sb, b)):
+        from sim.observables import measure
+        for ts in sample_times(scene):
+            sysm.engine.run_until(ts * sysm.t_c)
+            measure(sysm.engine, ts * sysm.t_c, sysm.centre, scene.box,
+                    scene.observables)
+    for k in sa.engine.s:
+        np.testing.assert_array_equal(sa.engine.s[k], sb.engine.s[k], err_msg=k)
+
+
+def test_observable_definitions_by_direct_computation():
+    s = Scene(**QUICK, observables=("radius", "radius_rms", "moving", "radial_momentum",
+                                    "energy", "collisions"))
+    sysm = build_system(s, 4)
+    eng = sysm.engine
+    eng.run_until(200 * sysm.t_c)
+    from sim.observables import measure
+    obs = measure(eng, eng.time, sysm.centre, s.box, s.observables)
+    x = eng.positions() - sysm.centre
+    x -= s.box * np.round(x / s.box)
+    v = eng.velocities
+    moving = np.flatnonzero(np.any(v != 0, axis=1) | (eng.particle_collisions > 0))
+    r = np.linalg.norm(x[moving], axis=1)
+    assert obs["moving"] == len(moving)
+    assert obs["radius"] == pytest.approx(r.mean(), rel=1e-12)
+    assert obs["radius_rms"] == pytest.approx(np.sqrt(np.mean(r ** 2)), rel=1e-12)
+    pr = np.sum(np.sum(v[moving] * x[moving], axis=1) / r)
+    assert obs["radial_momentum"] == pytest.approx(pr, rel=1e-10)
+    assert obs["energy"] == pytest.approx(0.5 * np.sum(v ** 2), rel=1e-12)
+
+
+def test_ensemble_mean_and_stderr_match_direct_computation():
+    s = Scene(**{**QUICK, "seeds": (1, 2, 3)})
+    ens = run_ensemble(s, max_workers=2)
+    stack = np.vstack([run_scene(s, k).series["radius"] for k in (1, 2, 3)])
+    np.testing.assert_array_equal(ens.stack("radius"), stack)   # same seeds, same runs
+    np.testing.assert_allclose(ens.mean("radius"), stack.mean(axis=0), rtol=1e-14)
+    np.testing.assert_allclose(ens.stderr("radius"), stack.std(axis=0, ddof=1) / np.sqrt(3),
+                               rtol=1e-12)
+
+
+def test_output_file_is_self_describing(tmp_path):
+    s = Scene(**QUICK, snapshot_times=(100.0,))
+    ens = run_ensemble(s)
+    p = write_result(ens, tmp_path / "out.npz")
+    arrays, meta = read_result(p)
+    assert meta["scene"] == s.to_dict()
+    assert meta["runs"][0]["seed"] == 4 and meta["runs"][0]["entropy"] == "4"
+    assert meta["units"]["t"].startswith("t_c")
+    assert meta["runs"][0]["collisions"] > 0 and meta["runs"][0]["wall_time_s"] > 0
+    assert "version" in meta
+    assert arrays["radius_mean"].shape == arrays["t"].shape
+    assert arrays["snapshot0_positions"].shape[1] == 2
+    side = json.loads((tmp_path / "out.json").read_text())
+    assert side == meta
+
+
+def test_restart_is_bit_identical(tmp_path):
+    s = Scene(**QUICK, snapshot_times=(20.0,))
+    full = run_scene(s)
+    ck = tmp_path / "ck.npz"
+    part = run_scene(s, checkpoint=ck, stop_after_samples=7)
+    assert part.meta["status"] == "interrupted" and len(part.t) == 7
+    # the partial checkpoint is a valid file
+    with np.load(ck) as f:
+        assert int(f["next_sample"]) == 7
+    resumed = run_scene(s, checkpoint=ck, resume=True)
+    assert resumed.meta["status"] == "complete"
+    for k in full.series:
+        np.testing.assert_array_equal(full.series[k], resumed.series[k], err_msg=k)
+    assert resumed.meta["events"] == full.meta["events"]
+
+
+def test_resume_refuses_another_scene(tmp_path):
+    s = Scene(**QUICK)
+    ck = tmp_path / "ck.npz"
+    run_scene(s, checkpoint=ck, stop_after_samples=3)
+    with pytest.raises(ValueError, match="another scene"):
+        run_scene(s.replace(restitution=0.2), checkpoint=ck, resume=True)
+
+
+def test_derived_collision_rate():
+    series = {"collisions": np.array([0, 10, 30]), "moving": np.array([4, 10, 20]),
+              "radius": np.array([1.0, 2.0, 4.0]), "delta_rule": np.array([0, 1, 3])}
+    d = derived(series)
+    np.testing.assert_allclose(d["collisions_per_distance"][1:], [2 * 10 / (10 * 1.0),
+                                                                  2 * 20 / (20 * 2.0)])
+    np.testing.assert_allclose(d["N_times_R"][1:], [4.0, 4.0])
+    np.testing.assert_allclose(d["delta_share"], [0, 0.1, 0.1])
+
+
+def test_cli_simulate_writes_file(tmp_path):
+    s = Scene(**QUICK)
+    p = tmp_path / "s.toml"
+    s.save(p)
+    out = tmp_path / "o.npz"
+    r = subprocess.run([sys.executable, "-m", "shock_cli", "simulate", str(p), "-o", str(out),
+                        "-q"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    arrays, meta = read_result(out)
+    assert meta["status"] == "complete"
+    bad = tmp_path / "bad.toml"
+    bad.write_text("boxx = 1\n")
+    r = subprocess.run([sys.executable, "-m", "shock_cli", "simulate", str(bad), "-o",
+                        str(out)], capture_output=True, text=True)
+    assert r.returncode == 2 and "boxx" in r.stderr
+
+
+def test_one_dimensional_lattice_scene():
+    s = Scene(name="1d", dim=1, box=400.0, lattice_spacing=2.0, restitution=0.1,
+              delta=1e-6, t_end=500.0, n_samples=10, seeds=(0,),
+              observables=("radius", "moving"))
+    res = run_scene(s)
+    assert res.series["moving"][-1] > 10
