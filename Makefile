@@ -24,7 +24,9 @@ test-slow: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/theory_inversion.py
+	$(BIN)/python benchmarks/fitting_errors.py
 	$(BIN)/python benchmarks/engine.py
+	$(BIN)/python benchmarks/effects.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

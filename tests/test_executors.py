@@ -1,0 +1,25 @@
+"""Ensembles on other executors give the same results for the same seeds."""
+import distributed  # the test extra installs dask[distributed]
+import numpy as np
+
+from sim.run import run_ensemble
+from sim.scene import Scene
+
+SCENE = Scene(name="ex", box=60.0, t_end=300.0, n_samples=10, seeds=(1, 2),
+              observables=("radius", "moving", "collisions"))
+
+
+def test_dask_local_cluster_matches_local_processes():
+    local = run_ensemble(SCENE, max_workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = run_ensemble(SCENE, executor=client.get_executor())
+    for name in ("radius", "moving", "collisions"):
+        np.testing.assert_array_equal(local.stack(name), remote.stack(name))
+
+
+def test_serial_matches_parallel():
+    a = run_ensemble(SCENE, max_workers=1)
+    b = run_ensemble(SCENE, max_workers=2)
+    np.testing.assert_array_equal(a.stack("radius"), b.stack("radius"))
