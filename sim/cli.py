@@ -24,6 +24,16 @@ def register(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_simulate)
 
+    w = sub.add_parser("sweep", help="run every combination of a scene file's [sweep] lists",
+                       description="Resumable: a scene whose output OUT/<name>-<hash>.npz "
+                       "exists is skipped.")
+    w.add_argument("sweep", help="scene file with a [sweep] table of lists")
+    w.add_argument("-o", "--out", required=True, help="output folder")
+    w.add_argument("--workers", type=int, default=None)
+    w.add_argument("--executor", default=None, help="local (default), serial, dask://HOST:PORT")
+    w.add_argument("-q", "--quiet", action="store_true")
+    w.set_defaults(func=_sweep)
+
 
 def make_executor(spec: str | None, workers: int | None):
     """A concurrent.futures-style executor from a CLI spec (None: local processes)."""
@@ -39,6 +49,22 @@ def make_executor(spec: str | None, workers: int | None):
                              "dask[distributed]: pip install 'granular-shock[dask]'") from exc
         return Client(spec[len("dask://"):]).get_executor()
     raise SystemExit(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
+
+
+def _sweep(args) -> int:
+    from .sweep import load_sweep, run_sweep
+
+    try:
+        scenes = load_sweep(args.sweep)
+    except (ValueError, OSError) as exc:
+        print(f"shock sweep: {exc}", file=sys.stderr)
+        return 2
+    ex = make_executor(args.executor, args.workers)
+    workers = 1 if ex == "serial" else args.workers
+    ex = None if ex == "serial" else ex
+    log = (lambda m: None) if args.quiet else print
+    run_sweep(scenes, args.out, executor=ex, max_workers=workers, log=log)
+    return 0
 
 
 def _simulate(args) -> int:

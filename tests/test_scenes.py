@@ -166,3 +166,24 @@ def test_one_dimensional_lattice_scene():
               observables=("radius", "moving"))
     res = run_scene(s)
     assert res.series["moving"][-1] > 10
+
+
+def test_sweep_expands_and_resumes(tmp_path):
+    from sim.sweep import expand_sweep, run_sweep
+    spec = {"name": "sw", "box": 40.0, "t_end": 100.0, "n_samples": 5, "seeds": [1],
+            "observables": ["radius"],
+            "sweep": {"restitution": [0.1, 0.5], "delta": [1e-3]}}
+    scenes = expand_sweep(spec)
+    assert sorted(s.restitution for s in scenes) == [0.1, 0.5]
+    assert len({s.hash() for s in scenes}) == 2
+    log = []
+    paths = run_sweep(scenes, tmp_path, log=log.append)
+    assert all(p.exists() for p in paths) and all(m.startswith("done") for m in log)
+    log.clear()
+    run_sweep(scenes, tmp_path, log=log.append)
+    assert all(m.startswith("skip") for m in log)
+    with pytest.raises(ValueError, match="boxx"):
+        expand_sweep({"boxx": 1, "sweep": {}})
+    eff = expand_sweep({"name": "a", "effects": {"ambient": {"lam": 0.0}},
+                        "sweep": {"ambient.lam": [0.0, 0.01]}})
+    assert [s.effects["ambient"]["lam"] for s in eff] == [0.0, 0.01]
