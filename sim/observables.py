@@ -15,6 +15,14 @@ collisions        cumulative pair collisions
 delta_rule        cumulative collisions made elastic by the low-speed rule
 removed           cumulative particles removed by hopping
 
+With several impulse points (scene.impulse_points) the single-shock observables refer to
+the mean of the points (the merged disturbance), and:
+radius_each       (k,) mean distance of the moving particles nearest to impulse point i
+                  from that point (each particle is assigned to its nearest point)
+moving_each       (k,) number of moving particles assigned to each point
+fronts_met        1 once two moving particles assigned to different points touch
+                  (centre distance < 1.05 diameters), else 0
+
 Derived from the above after a run (``derived``):
 collisions_per_distance  N(t) = 2 dC / (M dR): collisions per moving particle per unit
                          distance travelled by the front, between consecutive samples
@@ -37,11 +45,16 @@ OBSERVABLES = {
     "collisions": "counter",
     "delta_rule": "counter",
     "removed": "counter",
+    "radius_each": "geometry",
+    "moving_each": "geometry",
+    "fronts_met": "geometry",
 }
+PER_IMPULSE = ("radius_each", "moving_each", "fronts_met")
 
 
-def measure(engine, t_engine, centre, box, names, periodic=True) -> dict:
-    """The requested observables at engine time `t_engine` (no state is changed)."""
+def measure(engine, t_engine, centre, box, names, periodic=True, centres=None) -> dict:
+    """The requested observables at engine time `t_engine` (no state is changed).
+    `centres` ((k, d) array) are the impulse points of a several-impulse scene."""
     out = {}
     need_geom = any(OBSERVABLES[n] == "geometry" for n in names)
     if need_geom:
@@ -54,6 +67,9 @@ def measure(engine, t_engine, centre, box, names, periodic=True) -> dict:
             x -= box * np.round(x / box)
         r = np.sqrt(np.sum(x * x, axis=1))
         v = engine.s["vel"][ids]
+        if any(n in names for n in PER_IMPULSE):
+            out.update(_per_impulse(x + centre, centres if centres is not None
+                                    else np.atleast_2d(centre), box, periodic, names))
         if "radius" in names:
             out["radius"] = float(r.mean()) if r.size else 0.0
         if "radius_rms" in names:
@@ -94,4 +110,32 @@ def derived(series: dict) -> dict:
         c = np.asarray(series["collisions"], float)
         with np.errstate(invalid="ignore", divide="ignore"):
             out["delta_share"] = np.where(c > 0, np.asarray(series["delta_rule"]) / c, 0.0)
+    return out
+
+
+def _per_impulse(x, centres, box, periodic, names):
+    k = len(centres)
+    diff = x[:, None, :] - centres[None, :, :]
+    if periodic:
+        diff -= box * np.round(diff / box)
+    dist = np.sqrt(np.sum(diff ** 2, axis=2))
+    owner = np.argmin(dist, axis=1) if len(x) else np.zeros(0, int)
+    out = {}
+    if "radius_each" in names:
+        out["radius_each"] = np.array([dist[owner == i, i].mean() if np.any(owner == i)
+                                       else 0.0 for i in range(k)])
+    if "moving_each" in names:
+        out["moving_each"] = np.bincount(owner, minlength=k).astype(float)
+    if "fronts_met" in names:
+        met = 0
+        if k > 1 and len(x) > 1:
+            from scipy.spatial import cKDTree
+
+            xx = np.mod(x, box) if periodic else x
+            if periodic:
+                xx[xx >= box] = 0.0
+            tree = cKDTree(xx, boxsize=box if periodic else None)
+            pairs = tree.query_pairs(1.05, output_type="ndarray")
+            met = int(np.any(owner[pairs[:, 0]] != owner[pairs[:, 1]])) if len(pairs) else 0
+        out["fronts_met"] = met
     return out

@@ -48,10 +48,11 @@ class System:
     """What `build_system` makes: the engine plus what observables need."""
 
     engine: Engine
-    centre: np.ndarray
+    centre: np.ndarray              # the impulse point (mean of them for several)
     t_c: float                      # engine time per t_c
     n_particles: int
     info: dict = field(default_factory=dict)
+    centres: np.ndarray | None = None   # (k, d) impulse points when there are several
 
 
 def build_system(scene: Scene, seed: int) -> System:
@@ -65,6 +66,7 @@ def build_system(scene: Scene, seed: int) -> System:
     info = {"seed": int(seed), "entropy": str(ss.entropy)}
     amb = scene.effects.get("ambient")
     lam = amb["lam"] if amb else 0.0
+    centres = None
     if d == 1 and scene.lattice_spacing:
         pos = lattice_1d(int(box // scene.lattice_spacing), scene.lattice_spacing)
         vel = np.zeros_like(pos)
@@ -80,7 +82,12 @@ def build_system(scene: Scene, seed: int) -> System:
         n_imp = 1
     else:
         kind = "single" if (d == 1 and scene.impulse == "isotropic") else scene.impulse
-        ip, iv = impulse(d, centre, scene.v0, kind)
+        points = [np.asarray(p) * box for p in scene.impulse_points] or [centre]
+        parts = [impulse(d, c, scene.v0, kind) for c in points]
+        ip = np.vstack([p for p, _ in parts])
+        iv = np.vstack([v for _, v in parts])
+        centres = np.array(points, dtype=float)
+        centre = centres.mean(axis=0)
         n_imp = len(ip)
         n_bg = number_for_phi(scene.phi, box, d)
         pos = random_packing(n_bg, box, d, rng, fixed=ip)
@@ -116,7 +123,8 @@ def build_system(scene: Scene, seed: int) -> System:
                  walls=walls, cell_size=scene.cell_size, effects=effects)
     info["n_particles"] = n
     info["n_impulse"] = n_imp
-    return System(engine=eng, centre=centre, t_c=t_c, n_particles=n, info=info)
+    return System(engine=eng, centre=centre, t_c=t_c, n_particles=n, info=info,
+                  centres=centres if centres is not None and len(centres) > 1 else None)
 
 
 def _ambient_background(scene, pos, vel, n_imp, lam, relax_time, rng, walls):
@@ -250,7 +258,8 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress: bool = False,
                 break
             ts = times[k]
             eng.run_until(ts * system.t_c, callback=cb)
-            obs = measure(eng, ts * system.t_c, system.centre, scene.box, names, periodic)
+            obs = measure(eng, ts * system.t_c, system.centre, scene.box, names, periodic,
+                          centres=system.centres)
             for n in names:
                 series[n].append(obs[n])
             if "radius" in obs:
@@ -330,12 +339,8 @@ class EnsembleResult:
         return self.runs[0].t
 
     def stack(self, name) -> np.ndarray:
-        """(n_runs, n_samples) array of one observable (derived ones included)."""
-        rows = []
-        for r in self.runs:
-            a = r.arrays()
-            rows.append(a[name])
-        return np.vstack(rows)
+        """(n_runs, n_samples, ...) array of one observable (derived ones included)."""
+        return np.stack([np.asarray(r.arrays()[name], dtype=float) for r in self.runs])
 
     def mean(self, name):
         """Mean over the runs, ignoring NaN (e.g. the first sample of a derived rate)."""

@@ -54,6 +54,7 @@ class Scene:
     impulse: str = "isotropic"
     lattice_spacing: float = 0.0   # 1D only: > 0 puts rods on a lattice of this spacing
     cell_size: float = 1.0
+    impulse_points: tuple = ()     # several impulses: positions as fractions of the box
     effects: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -61,6 +62,7 @@ class Scene:
         f("seeds", tuple(int(s) for s in self.seeds))
         f("observables", tuple(self.observables))
         f("snapshot_times", tuple(float(t) for t in self.snapshot_times))
+        f("impulse_points", tuple(tuple(float(x) for x in p) for p in self.impulse_points))
         eff = {}
         for name, params in dict(self.effects).items():
             if name not in EFFECTS:
@@ -106,6 +108,12 @@ class Scene:
             raise ValueError("lattice_spacing is for 1D scenes")
         if self.lattice_spacing and self.lattice_spacing < 1:
             raise ValueError(f"lattice_spacing must be >= 1, got {self.lattice_spacing}")
+        for p in self.impulse_points:
+            if len(p) != self.dim or not all(0 <= x < 1 for x in p):
+                raise ValueError(f"impulse_points must be {self.dim} fractions of the box in "
+                                 f"[0, 1), got {p}")
+        if self.impulse_points and self.dim == 1 and self.lattice_spacing:
+            raise ValueError("impulse_points is not available with a 1D lattice")
         if "ambient" in self.effects and self.effects["ambient"]["lam"] < 0:
             raise ValueError("ambient.lam must be >= 0")
         if "hopping" in self.effects:
@@ -128,6 +136,7 @@ class Scene:
         d = dataclasses.asdict(self)
         for k in ("seeds", "observables", "snapshot_times"):
             d[k] = list(d[k])
+        d["impulse_points"] = [list(p) for p in d["impulse_points"]]
         return d
 
     def hash(self) -> str:

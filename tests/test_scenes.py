@@ -187,3 +187,24 @@ def test_sweep_expands_and_resumes(tmp_path):
     eff = expand_sweep({"name": "a", "effects": {"ambient": {"lam": 0.0}},
                         "sweep": {"ambient.lam": [0.0, 0.01]}})
     assert [s.effects["ambient"]["lam"] for s in eff] == [0.0, 0.01]
+
+
+def test_two_shocks_until_fronts_meet():
+    s = Scene(name="two", box=120.0, t_end=3000.0, n_samples=20, seeds=(2,),
+              impulse_points=((0.3, 0.5), (0.7, 0.5)),
+              observables=("radius", "radius_each", "moving_each", "fronts_met"))
+    res = run_scene(s)
+    each = res.series["radius_each"]
+    met = res.series["fronts_met"]
+    assert each.shape == (len(res.t), 2)
+    # the two shocks are mirror images in law: their radii agree while apart
+    apart = met == 0
+    assert apart[0] and not apart[-1]            # they start apart and end merged
+    early = apart & (res.t > 10)
+    ratio = each[early, 0] / each[early, 1]
+    assert np.all(np.abs(ratio - 1) < 0.25), ratio
+    # they meet when the fronts have covered about half the separation (48 diameters)
+    t_meet = res.t[np.argmax(~apart)]
+    assert 0.3 * 48 < each[np.argmax(~apart) - 1].mean() < 48, (t_meet, each)
+    with pytest.raises(ValueError, match="impulse_points"):
+        Scene(name="bad", impulse_points=((0.5,),))
