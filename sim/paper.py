@@ -1,0 +1,554 @@
+"""The paper's figures (Pathak, Jabeen, Ray, Rajesh) from simulations, and the main job.
+
+``main_job(out)`` runs every figure at the quick scale (small boxes, short times, scenes
+``data/scenes/fig_*.toml``) plus the BCK-vs-power comparison on the bundled SYNTHETIC
+datasets, and writes ``OUT/report.md`` and ``OUT/figures/`` (PNG + PDF + CSV per figure).
+``shock paper --scale paper`` maps each quick scene to the paper's parameters
+(``paper_scene``: L = 1000, phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds).
+
+Times in t_c = 1/(v0 n^(1/d)), lengths in particle diameters. Plots: ``sim.figures``.
+"""
+from __future__ import annotations
+
+import io
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .scene import Scene
+
+SCENE_DIR = Path(__file__).resolve().parents[1] / "data" / "scenes"
+PERIODIC_FRACTION = 0.4     # R_front > 0.4 box: the disturbance nears its periodic images
+SCALES = ("quick", "paper", "tiny")
+
+PAPER = {"box": 1000.0, "phi": 0.2, "restitution": 0.1, "delta": 1e-4, "v0": 1.0,
+         "t_end": 1e6, "seeds": tuple(range(1, 9)), "n_samples": 61}
+
+
+@dataclass
+class Variant:
+    label: str
+    changes: dict = field(default_factory=dict)        # every scale
+    quick: dict = field(default_factory=dict)          # quick/tiny scale only
+
+
+# figure number -> (name, title, variants); figure 5 has no simulation
+FIGURES = {
+    1: ("snapshots", "moving/stationary particles", [Variant("r = 0.1")]),
+    2: ("radial_momentum", "radial momentum vs t", [
+        Variant("delta = 1e-2", {"delta": 1e-2}),
+        Variant("delta = 1e-4", {"delta": 1e-4}),
+        Variant("delta = 1e-6", {"delta": 1e-6}),
+        Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}),
+    ]),
+    3: ("radius_bck", "R(t) vs BCK and t^(1/3)", [Variant("r = 0.1")]),
+    4: ("collisions", "N(t) and N R", [
+        Variant("r = 0.1", {"restitution": 0.1}),
+        Variant("r = 0.5", {"restitution": 0.5}),
+        Variant("r = 1.0", {"restitution": 1.0}, {"t_end": 2000.0}),
+    ]),
+    5: ("bundled", "SYNTHETIC experiment-like data", []),
+    6: ("ambient", "ambient temperature", [
+        Variant("Lambda = 0.02", {"effects": {"ambient": {"lam": 0.02}}}),
+        Variant("Lambda = 0.05", {"effects": {"ambient": {"lam": 0.05}}}),
+        Variant("Lambda = 0.1", {"effects": {"ambient": {"lam": 0.1}}}),
+    ]),
+    7: ("hopping", "hopping kappa = 0.2", [
+        Variant("no hopping, v0 = 1", {"effects": {}}),
+        Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}),
+        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}),
+        Variant("kappa = 0.2, v0 = 2", {"v0": 2.0}),
+    ]),
+}
+
+
+# ---- scenes ------------------------------------------------------------------------
+def quick_scene(n: int) -> Scene:
+    return Scene.load(SCENE_DIR / f"fig_{n}.toml")
+
+
+def paper_scene(scene: Scene) -> Scene:
+    """The paper-scale version of a quick scene: L = 1000, phi = 0.2, r = 0.1,
+    delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds (effects kept; variants applied after)."""
+    ch = dict(PAPER)
+    if scene.snapshot_times:
+        if "ambient" in scene.effects:
+            ch["n_samples"] = 31
+            ch["snapshot_times"] = ()
+        else:
+            ch["snapshot_times"] = (1e3, 1e4, 1e5, 1e6)
+    s = scene.replace(**ch)
+    if "ambient" in s.effects:   # I-cloud radius from a snapshot at every sample time
+        s = s.replace(snapshot_times=tuple(np.geomspace(s.t_first, s.t_end, s.n_samples)))
+    return s
+
+
+def tiny_scene(scene: Scene) -> Scene:
+    """A seconds-long version for tests: box <= 60, t_end <= 300, 2 seeds."""
+    box = min(scene.box, 60.0)
+    t_end = min(scene.t_end, 300.0)
+    snaps = tuple(t for t in scene.snapshot_times if t <= t_end) or (t_end,)
+    s = scene.replace(box=box, t_end=t_end, seeds=scene.seeds[:2], n_samples=13,
+                      snapshot_times=snaps if scene.snapshot_times else ())
+    return s
+
+
+def scene_for(n: int, variant: Variant, scale: str) -> Scene:
+    base = quick_scene(n)
+    if scale == "paper":
+        base = paper_scene(base)
+    elif scale == "tiny":
+        base = tiny_scene(base)
+    ch = dict(variant.changes)
+    if scale != "paper":
+        q = dict(variant.quick)
+        if scale == "tiny" and "t_end" in q:
+            q["t_end"] = min(q["t_end"], base.t_end)
+        ch.update(q)
+    if "effects" in ch:
+        eff = {}
+        if ch["effects"]:
+            eff = {k: {**base.effects.get(k, {}), **v} for k, v in base.effects.items()}
+            for k, v in ch["effects"].items():
+                eff[k] = {**eff.get(k, {}), **v}
+        ch["effects"] = eff
+    s = base.replace(**ch)
+    if "ambient" in s.effects:
+        s = s.replace(snapshot_times=tuple(np.geomspace(s.t_first, s.t_end, s.n_samples)))
+    return s.replace(name=f"{base.name}_{_slug(variant.label)}")
+
+
+def _slug(s):
+    return "".join(c if c.isalnum() else "_" for c in s).strip("_")
+
+
+# ---- helpers -----------------------------------------------------------------------
+def _run(scene, workers=2):
+    from .run import run_ensemble
+    return run_ensemble(scene, max_workers=workers)
+
+
+def t_periodic(ens) -> float:
+    """First sample time at which the ensemble-mean front radius exceeds 0.4 box (inf if
+    never; from 'radius' when 'radius_front' was not recorded)."""
+    name = "radius_front" if "radius_front" in ens.scene.observables else "radius"
+    r = ens.mean(name)
+    hit = np.flatnonzero(r > PERIODIC_FRACTION * ens.scene.box)
+    return float(ens.t[hit[0]]) if hit.size else math.inf
+
+
+def _write_csv(path, columns: dict, comment=""):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    names = list(columns)
+    n = max(len(np.atleast_1d(v)) for v in columns.values())
+    cols = []
+    for k in names:
+        v = np.asarray(columns[k], float).ravel()
+        cols.append(np.concatenate([v, np.full(n - len(v), np.nan)]))
+    head = (comment + "\n" if comment else "") + ",".join(names)
+    np.savetxt(path, np.column_stack(cols), delimiter=",", header=head, comments="# ",
+               fmt="%.8g")
+    return path
+
+
+def _fmt(v, e=None, p=3):
+    if v is None or not np.isfinite(v):
+        return "n/a"
+    if e is None or not np.isfinite(e):
+        return f"{v:.{p}g}"
+    return f"{v:.{p}g} ± {e:.2g}"
+
+
+def _late_window(t, tp, t_end):
+    hi = min(tp, t_end) if np.isfinite(tp) else t_end
+    return hi / 30.0, hi
+
+
+def _fit(t, R, err, models, window):
+    import fitting
+    ok = np.isfinite(R) & (R > 0)
+    t, R = t[ok], R[ok]
+    sig = None
+    if err is not None:
+        err = np.asarray(err)[ok]
+        sig = np.where(np.isfinite(err), err, 0.0)
+        sig = np.maximum(sig, 0.01 * R)
+    return fitting.compare_models(t, R, sig, models=models, window=window, d=2)
+
+
+# ---- figures -----------------------------------------------------------------------
+def figure_1(scale, figdir, data_dir):
+    from . import figures
+    from .run import write_result
+    ens = _run(scene_for(1, FIGURES[1][2][0], scale))
+    write_result(ens, data_dir / "fig_1")
+    run0 = ens.runs[0]
+    box = ens.scene.box
+    rf = dict(zip(run0.t, run0.series["radius_front"]))
+    snaps = [(t, x, mv) for (t, x, mv, ty) in run0.snapshots]
+    ratio = [rf.get(t, np.nan) / box for (t, _, _) in snaps]
+    fig = figures.fig_snapshots(snaps, box, ratio)
+    figures.save(fig, figdir / "fig1_snapshots")
+    rows = {"t": [], "x": [], "y": [], "moving": []}
+    for t, x, mv in snaps:
+        rows["t"].append(np.full(len(x), t)); rows["x"].append(x[:, 0])
+        rows["y"].append(x[:, 1]); rows["moving"].append(mv.astype(float))
+    _write_csv(figdir / "fig1_snapshots.csv", {k: np.concatenate(v) for k, v in rows.items()},
+               f"snapshots of seed {ens.scene.seeds[0]}, box {box}; moving 1 = red")
+    near = [f"{t:g}" for (t, _, _), q in zip(snaps, ratio) if q > PERIODIC_FRACTION]
+    moving = [int(mv.sum()) for _, _, mv in snaps]
+    return {"snapshot times": ", ".join(f"{t:g}" for t, _, _ in snaps),
+            "moving particles": ", ".join(map(str, moving)),
+            "R_front/box at snapshots": ", ".join(f"{q:.2f}" for q in ratio),
+            "periodic": (f"front > {PERIODIC_FRACTION} box at t = {', '.join(near)}"
+                         if near else "no")}
+
+
+def figure_2(scale, figdir, data_dir):
+    from . import figures
+    from .run import write_result
+    curves, cols, nums, tps = [], {}, {}, []
+    for v in FIGURES[2][2]:
+        ens = _run(scene_for(2, v, scale))
+        write_result(ens, data_dir / f"fig_2_{_slug(v.label)}")
+        t = ens.t
+        p, e = ens.mean("radial_momentum"), ens.stderr("radial_momentum")
+        share = ens.mean("delta_share")
+        tp = t_periodic(ens)
+        if v.changes.get("restitution", 0.1) < 1:
+            tps.append(tp)
+        curves.append((v.label, t, p, e, share))
+        s = _slug(v.label)
+        cols.update({f"t_{s}": t, f"P_{s}": p, f"P_err_{s}": e, f"delta_share_{s}": share})
+        late = (t >= t[-1] / 10) & (t < tp)
+        if not late.any():
+            late = t >= t[-1] / 10
+        if v.changes.get("restitution", 0.1) >= 1:
+            fit = _fit(t, p, e, ("power",), (t[-1] / 30, t[-1]))[0]
+            nums[f"{v.label}: exponent of P(t) (paper 1/2)"] = _fmt(
+                fit.value("alpha"), fit.stderr("alpha"))
+        else:
+            nums[f"{v.label}: late plateau of P (mean over last decade, m v0)"] = _fmt(
+                np.nanmean(p[late]), np.nanstd(p[late]))
+            nums[f"{v.label}: P(t_end)/P(max)"] = _fmt(p[-1] / np.nanmax(p))
+            nums[f"{v.label}: delta-rule share at t_end"] = _fmt(share[-1])
+    tp = min(tps) if tps else math.inf
+    fig = figures.fig_radial_momentum(curves, tp)
+    figures.save(fig, figdir / "fig2_radial_momentum")
+    _write_csv(figdir / "fig2_radial_momentum.csv", cols, "radial momentum (m v0) vs t (t_c)")
+    nums["periodic"] = _periodic_text(tp)
+    return nums
+
+
+def _periodic_text(tp):
+    return "no" if not np.isfinite(tp) else f"front > {PERIODIC_FRACTION} box from t = {tp:.3g}"
+
+
+def figure_3(scale, figdir, data_dir):
+    from . import figures
+    from .run import write_result
+    ens = _run(scene_for(3, FIGURES[3][2][0], scale))
+    write_result(ens, data_dir / "fig_3")
+    t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
+    tp = t_periodic(ens)
+    t_fit = 100.0 if scale != "tiny" else 30.0
+    bck = _fit(t, R, e, ("bck",), (t[0], t_fit))[0]
+    tt = np.geomspace(t[0], t[-1], 200)
+    lo, hi = _late_window(t, tp, t[-1])
+    late = _fit(t, R, e, ("power",), (lo, hi))[0]
+    tl = np.geomspace(lo, hi, 50)
+    a, ae = late.value("alpha"), late.stderr("alpha")
+    fig = figures.fig_radius_bck(t, R, e, tt, bck.eval_R(tt), t_fit,
+                                 (tl, late.eval_R(tl), f"power fit, alpha = {a:.3f}"), tp)
+    figures.save(fig, figdir / "fig3_radius_bck")
+    _write_csv(figdir / "fig3_radius_bck.csv",
+               {"t": t, "R_mean": R, "R_stderr": e, "R_bck_fit": bck.eval_R(t)},
+               f"BCK fit on t <= {t_fit}: R0 = {bck.value('R0'):.4g}, t0 = {bck.value('t0'):.4g}")
+    bck_late = bck.eval_R(np.array([t[-1]]))[0]
+    return {"BCK R0 (paper 10.30 ± 0.21)": _fmt(bck.value("R0"), bck.stderr("R0")),
+            "BCK t0 (paper 35.79 ± 2.35)": _fmt(bck.value("t0"), bck.stderr("t0")),
+            f"late exponent alpha, power fit on [{lo:.3g}, {hi:.3g}] (paper 1/3)":
+                _fmt(a, ae),
+            "R(t_end) measured / BCK extrapolation": _fmt(R[-1] / bck_late),
+            "periodic": _periodic_text(tp)}
+
+
+def figure_4(scale, figdir, data_dir):
+    from . import figures
+    from .run import write_result
+    curves, cols, nums, tps = [], {}, {}, []
+    for v in FIGURES[4][2]:
+        ens = _run(scene_for(4, v, scale))
+        write_result(ens, data_dir / f"fig_4_{_slug(v.label)}")
+        t = ens.t
+        n, nr = ens.mean("collisions_per_distance"), ens.mean("N_times_R")
+        tp = t_periodic(ens)
+        r = v.changes["restitution"]
+        if r < 1:
+            tps.append(tp)
+        curves.append((v.label, t, n, nr))
+        s = _slug(v.label)
+        cols.update({f"t_{s}": t, f"N_{s}": n, f"NR_{s}": nr})
+        late = (t >= t[-1] / 10) & (t < tp) & np.isfinite(nr)
+        if not late.any():
+            late = (t >= t[-1] / 10) & np.isfinite(nr)
+        nums[f"{v.label}: late N R (mean ± sd, last decade before periodic)"] = _fmt(
+            np.nanmean(nr[late]), np.nanstd(nr[late]))
+        early = (t <= 10) & np.isfinite(n)
+        nums[f"{v.label}: N early (t<=10) / N late"] = _fmt(
+            np.nanmean(n[early]) / np.nanmean(n[late]))
+    tp = min(tps) if tps else math.inf
+    fig = figures.fig_collisions(curves, tp)
+    figures.save(fig, figdir / "fig4_collisions")
+    _write_csv(figdir / "fig4_collisions.csv", cols, "N(t) collisions/particle/distance; N R")
+    nums["periodic"] = _periodic_text(tp)
+    return nums
+
+
+def figure_5(scale, figdir, data_dir, quiet=True):
+    import fitting
+    from . import figures
+    curves, cols, nums = [], {}, {}
+    for path in fitting.bundled_datasets():
+        for c in fitting.load_curves(path):
+            label = c.name or path.stem
+            if c.synthetic and "synthetic" not in label.lower():
+                label = "SYNTHETIC " + label
+            curves.append((label, c.t, c.R, c.sigma))
+            s = _slug(label)
+            cols.update({f"t_{s}": c.t, f"R_{s}": c.R})
+            if c.sigma is not None:
+                cols[f"sigma_{s}"] = c.sigma
+    curves.sort(key=lambda c: float("".join(ch for ch in c[0].split("_")[-1] if ch.isdigit())
+                                    or 0))
+    fig = figures.fig_bundled(curves)
+    figures.save(fig, figdir / "fig5_bundled_synthetic")
+    _write_csv(figdir / "fig5_bundled_synthetic.csv", cols,
+               "SYNTHETIC experiment-like curves (not experimental data)")
+    summ = fitting.compare_bundled(figdir.parent / "fit", quiet=True)
+    for sm in summ:
+        nums[f"{sm.get('label')}: best model by AIC"] = str(sm.get("best"))
+    label, t, R, s = curves[-1]
+    late = _fit(t, R, s, ("power",), (t[len(t) // 3], t[-1]))[0]
+    nums[f"{label}: late power exponent (paper 0.18)"] = _fmt(late.value("alpha"),
+                                                           late.stderr("alpha"))
+    nums["comparison outputs"] = str(figdir.parent / "fit")
+    return nums
+
+
+def _cloud_radius(run, box):
+    """Mean distance of type-I particles (type == 1) from the impulse point at each
+    snapshot, minimum image; returns (t, R_I)."""
+    c = np.full(2, box / 2)
+    ts, rs = [], []
+    for t, x, mv, ty in run.snapshots:
+        d = x[ty == 1].astype(float) - c
+        d -= box * np.round(d / box)
+        rs.append(np.sqrt((d ** 2).sum(1)).mean() if len(d) else np.nan)
+        ts.append(t)
+    return np.array(ts), np.array(rs)
+
+
+def figure_6(scale, figdir, data_dir):
+    import fitting
+    from . import figures
+    curves, cols, nums = [], {}, {}
+    tp = math.inf
+    for v in FIGURES[6][2]:
+        sc = scene_for(6, v, scale)
+        ens = _run(sc)
+        lam = sc.effects["ambient"]["lam"]
+        rows = [_cloud_radius(r, sc.box) for r in ens.runs]
+        t = rows[0][0]
+        R = np.nanmean(np.vstack([r[1] for r in rows]), axis=0)
+        hit = np.flatnonzero(R > PERIODIC_FRACTION * sc.box)
+        if hit.size:
+            tp = min(tp, t[hit[0]])
+        curves.append((lam, t, R))
+        s = _slug(v.label)
+        cols.update({f"t_{s}": t, f"R_I_{s}": R})
+        ok = (t >= 3) & (t <= t[-1])
+        fit = _fit(t, R, None, ("power",), (t[-1] / 30, t[-1]))[0]
+        nums[f"{v.label}: late exponent of R_I (last 1.5 decades)"] = _fmt(
+            fit.value("alpha"), fit.stderr("alpha"))
+        del ok
+    # collapse quality: spread of y = R t^(-1/3) across Lambda at common x
+    xs = [t * lam ** 1.5 for lam, t, R in curves]
+    ys = [R * t ** (-1 / 3) for lam, t, R in curves]
+    lo = max(x[x > 0].min() for x in xs)
+    hi = min(x.max() for x in xs)
+    spread_c = np.nan
+    coll = None
+    if hi > lo:
+        xg = np.geomspace(lo, hi, 12)
+        yg = np.vstack([np.exp(np.interp(np.log(xg), np.log(x), np.log(y)))
+                        for x, y in zip(xs, ys)])
+        spread_c = float(np.mean(np.std(np.log(yg), axis=0)))
+    tg = np.geomspace(max(c[1][0] for c in curves), min(c[1][-1] for c in curves), 12)
+    yt = np.vstack([np.exp(np.interp(np.log(tg), np.log(t), np.log(R * t ** (-1 / 3))))
+                    for lam, t, R in curves])
+    spread_t = float(np.mean(np.std(np.log(yt), axis=0)))
+    try:
+        cl = fitting.collapse_curves([(t, R, None, lam) for lam, t, R in curves],
+                                     window=(3.0, curves[0][1][-1]))
+        xx = np.geomspace(min(x.min() for x in xs), max(x.max() for x in xs), 100)
+        coll = (xx, cl.f(xx))
+        p = cl.fit.params
+        nums["collapse fit f(x) = A[1+(x/xc)^s]^((beta-1/3)/s): beta, xc"] = (
+            f"beta = {_fmt(*p['beta'])}, xc = {_fmt(*p['xc'])}, redchi = {cl.fit.redchi:.3g}")
+    except Exception as exc:  # noqa: BLE001 - a failed joint fit is reported, not fatal
+        nums["collapse fit"] = f"failed: {exc}"
+    nums["collapse spread: mean sd of ln(R t^-1/3) at common t Lambda^1.5"] = _fmt(spread_c)
+    nums["same spread at common t (no rescaling), for comparison"] = _fmt(spread_t)
+    fig = figures.fig_ambient(curves, coll, tp)
+    figures.save(fig, figdir / "fig6_ambient")
+    _write_csv(figdir / "fig6_ambient.csv", cols, "I-cloud radius (type==1 snapshots)")
+    nums["periodic"] = _periodic_text(tp)
+    return nums
+
+
+def figure_7(scale, figdir, data_dir):
+    from . import figures
+    from .run import write_result
+    curves, cols, nums, tps = [], {}, {}, []
+    for v in FIGURES[7][2]:
+        ens = _run(scene_for(7, v, scale))
+        write_result(ens, data_dir / f"fig_7_{_slug(v.label)}")
+        t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
+        tp = t_periodic(ens)
+        tps.append(tp)
+        curves.append((v.label, t, R, e))
+        s = _slug(v.label)
+        cols.update({f"t_{s}": t, f"R_{s}": R, f"R_err_{s}": e})
+        lo, hi = _late_window(t, tp, t[-1])
+        fit = _fit(t, R, e, ("power",), (lo, hi))[0]
+        nums[f"{v.label}: late exponent on [{lo:.3g}, {hi:.3g}] (paper 0.18 with hopping)"] = \
+            _fmt(fit.value("alpha"), fit.stderr("alpha"))
+    tp = min(tps)
+    fig = figures.fig_hopping(curves, tp)
+    figures.save(fig, figdir / "fig7_hopping")
+    _write_csv(figdir / "fig7_hopping.csv", cols, "R(t) with hopping")
+    nums["periodic"] = _periodic_text(tp)
+    return nums
+
+
+_FUNCS = {1: figure_1, 2: figure_2, 3: figure_3, 4: figure_4, 5: figure_5, 6: figure_6,
+          7: figure_7}
+
+CLAIMS = {
+    1: "moving particles cluster at the rim of an empty disk (r = 0.10)",
+    2: "elastic: P ~ sqrt(t); inelastic r = 0.10: P tends to a constant as delta -> 0",
+    3: "BCK fitted at early times (R0 = 10.30 ± 0.21, t0 = 35.79 ± 2.35) captures only "
+       "short times; late R ~ t^(1/3)",
+    4: "N(t) constant only for r = 1; for r < 1 N R tends to an r-independent constant",
+    5: "experiment (here SYNTHETIC stand-ins): t^(1/3) regimes, late t^0.18 for 16 mm",
+    6: "ambient Lambda: crossover at t ~ Lambda^(-3/2); collapse R = t^(1/3) f(t Lambda^1.5)",
+    7: "hopping kappa = 0.2: late crossover to R ~ t^0.18 for several v0",
+}
+
+
+def run_figures(figures=None, scale="quick", out="results/paper", quiet=False,
+                stream=None) -> dict:
+    """Make the figures (numbers in `figures`, default all) at `scale` into OUT/figures,
+    write OUT/report.md; returns {n: numbers dict or error string}."""
+    if scale not in SCALES:
+        raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
+    stream = stream or sys.stdout
+    out = Path(out)
+    figdir = out / "figures"
+    data_dir = out / "data"
+    figdir.mkdir(parents=True, exist_ok=True)
+    figures = sorted(set(figures or FIGURES))
+    results, walls = {}, {}
+    t_all = time.perf_counter()
+    for n in figures:
+        if n not in _FUNCS:
+            raise ValueError(f"no figure {n}; figures are {sorted(FIGURES)}")
+        t0 = time.perf_counter()
+        try:
+            results[n] = _FUNCS[n](scale, figdir, data_dir)
+        except Exception as exc:  # noqa: BLE001 - one failed figure does not stop the rest
+            results[n] = f"FAILED: {type(exc).__name__}: {exc}"
+        walls[n] = time.perf_counter() - t0
+        if not quiet:
+            st = "failed" if isinstance(results[n], str) else "done"
+            print(f"[paper] figure {n} ({FIGURES[n][1]}, {scale}): {st} in {walls[n]:.1f} s",
+                  file=stream, flush=True)
+    total = time.perf_counter() - t_all
+    write_report(out / "report.md", results, walls, scale, total)
+    return results
+
+
+def write_report(path, results, walls, scale, total):
+    buf = io.StringIO()
+    w = buf.write
+    w(f"# Paper figures from simulation ({scale} scale)\n\n")
+    if scale == "paper":
+        w("Scale: **paper** (L = 1000, phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1, t to 1e6 t_c, "
+          "8 seeds; variants as listed).\n\n")
+    else:
+        w(f"Scale: **{scale}** — small boxes and short times (scenes data/scenes/fig_*.toml), "
+          "2–4 seeds; NOT the paper's L = 1000, t = 1e6, 8 seeds (run `shock paper --scale "
+          "paper` for that). Times in t_c, lengths in diameters. Figures where the front "
+          f"exceeds {PERIODIC_FRACTION} box are shaded and marked 'disturbance nears its "
+          "periodic images'.\n\n")
+    w(f"Total wall time: {total:.1f} s.\n\n")
+    for n in sorted(results):
+        name, title, variants = FIGURES[n]
+        w(f"## Figure {n}: {title}\n\n")
+        w(f"Files: figures/fig{n}_{name if n != 5 else 'bundled_synthetic'}.png/.pdf/.csv; "
+          f"wall {walls[n]:.1f} s; scale {scale}.\n\n")
+        w(f"Paper: {CLAIMS[n]}.\n\n")
+        r = results[n]
+        if isinstance(r, str):
+            w(f"**{r}**\n\n")
+            continue
+        w("| quantity | measured |\n|---|---|\n")
+        for k, v in r.items():
+            w(f"| {k} | {v} |\n")
+        w("\n")
+    Path(path).write_text(buf.getvalue())
+    return path
+
+
+def main_job(out="results/demo", quiet=False) -> int:
+    """The README's main job: all paper figures at the quick scale (including the
+    BCK-vs-power comparison on the bundled SYNTHETIC datasets, figure 5)."""
+    t0 = time.perf_counter()
+    if not quiet:
+        print("[paper] quick-scale figures 1-7 (small boxes, short times; see report)",
+              flush=True)
+    res = run_figures(None, "quick", out, quiet)
+    failed = [n for n, r in res.items() if isinstance(r, str)]
+    if not quiet:
+        print(f"[paper] total {time.perf_counter() - t0:.1f} s"
+              + (f"; FAILED figures: {failed}" if failed else ""))
+        print(f"[paper] report: {Path(out) / 'report.md'}")
+        print(f"[paper] figures: {Path(out) / 'figures'} (PNG, PDF, CSV); "
+              f"fits of bundled data: {Path(out) / 'fit'}")
+    return 1 if failed else 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("paper", help="the paper's figures from simulations",
+                       description="Make the paper's figures (PNG, PDF, CSV) and report.md. "
+                       "--scale quick: small boxes, minutes; --scale paper: L = 1000, t to "
+                       "1e6 t_c, 8 seeds (very long).")
+    p.add_argument("--scale", choices=("quick", "paper"), default="quick")
+    p.add_argument("--figure", type=int, nargs="+", action="extend", default=None,
+                   choices=sorted(FIGURES), help="figure number(s); default all")
+    p.add_argument("-o", "--out", default="results/paper", help="output folder")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=_paper)
+
+
+def _paper(args) -> int:
+    res = run_figures(args.figure, args.scale, args.out, args.quiet)
+    if not args.quiet:
+        print(f"[paper] report: {Path(args.out) / 'report.md'}")
+    return 1 if any(isinstance(r, str) for r in res.values()) else 0
