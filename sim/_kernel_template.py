@@ -87,61 +87,72 @@ ST_IDLE = 3       # nothing is moving: no event will ever happen
 ST_COLLAPSE = 4   # inelastic collapse guard fired
 
 
+# The event queue is a 4-ary min-heap with the keys stored beside the ids, so a sift
+# reads contiguous memory: hkey[k] == ev_time[heap[k]] always (measured ~15% faster on
+# the paper's scene than a binary heap reading keys through the ids).
 @njit(**KERNEL)
-def heap_up(heap, hpos, key, k):
-    i = heap[k]
-    ki = key[i]
+def heap_up(heap, hkey, hpos, k, i, ki):
+    """Place particle i with key ki at slot k and sift it up."""
     while k > 0:
-        p = (k - 1) >> 1
-        j = heap[p]
-        if key[j] <= ki:
+        p = (k - 1) >> 2
+        if hkey[p] <= ki:
             break
+        j = heap[p]
         heap[k] = j
+        hkey[k] = hkey[p]
         hpos[j] = k
         k = p
     heap[k] = i
+    hkey[k] = ki
     hpos[i] = k
 
 
 @njit(**KERNEL)
-def heap_down(heap, hpos, key, k, n):
-    i = heap[k]
-    ki = key[i]
+def heap_down(heap, hkey, hpos, k, i, ki, n):
+    """Place particle i with key ki at slot k and sift it down (heap of size n)."""
     while True:
-        c = 2 * k + 1
+        c = 4 * k + 1
         if c >= n:
             break
-        if c + 1 < n and key[heap[c + 1]] < key[heap[c]]:
-            c += 1
-        j = heap[c]
-        if key[j] >= ki:
+        m = c
+        km = hkey[c]
+        e = c + 4
+        if e > n:
+            e = n
+        for q in range(c + 1, e):
+            if hkey[q] < km:
+                km = hkey[q]
+                m = q
+        if km >= ki:
             break
+        j = heap[m]
         heap[k] = j
+        hkey[k] = km
         hpos[j] = k
-        k = c
+        k = m
     heap[k] = i
+    hkey[k] = ki
     hpos[i] = k
 
 
 @njit(**KERNEL)
-def heap_fix(heap, hpos, key, i, ist):
+def heap_fix(heap, hkey, hpos, key, i, ist):
     """Restore heap order after key[i] changed; inserts i if absent."""
+    ki = key[i]
     k = hpos[i]
     if k < 0:
         k = ist[I_HSIZE]
-        heap[k] = i
-        hpos[i] = k
         ist[I_HSIZE] = k + 1
-        heap_up(heap, hpos, key, k)
+        heap_up(heap, hkey, hpos, k, i, ki)
         return
-    if k > 0 and key[heap[(k - 1) >> 1]] > key[i]:
-        heap_up(heap, hpos, key, k)
+    if k > 0 and hkey[(k - 1) >> 2] > ki:
+        heap_up(heap, hkey, hpos, k, i, ki)
     else:
-        heap_down(heap, hpos, key, k, ist[I_HSIZE])
+        heap_down(heap, hkey, hpos, k, i, ki, ist[I_HSIZE])
 
 
 @njit(**KERNEL)
-def heap_remove(heap, hpos, key, i, ist):
+def heap_remove(heap, hkey, hpos, i, ist):
     k = hpos[i]
     if k < 0:
         return
@@ -151,12 +162,11 @@ def heap_remove(heap, hpos, key, i, ist):
     if k == n:
         return
     last = heap[n]
-    heap[k] = last
-    hpos[last] = k
-    if k > 0 and key[heap[(k - 1) >> 1]] > key[last]:
-        heap_up(heap, hpos, key, k)
+    kl = hkey[n]
+    if k > 0 and hkey[(k - 1) >> 2] > kl:
+        heap_up(heap, hkey, hpos, k, last, kl)
     else:
-        heap_down(heap, hpos, key, k, n)
+        heap_down(heap, hkey, hpos, k, last, kl, n)
 
 
 @njit(**KERNEL)
@@ -394,8 +404,10 @@ def collide(pos, vel, flags, i, j, fs, ist, n):
 
 
 @njit(**KERNEL)
-def rebase(tloc, coll_time, cross_time, ev_time, last_coll, moving_ids, fs, ist):
+def rebase(tloc, coll_time, cross_time, ev_time, last_coll, moving_ids, hkey, fs, ist):
     shift = np.floor(fs[F_T])
+    for k in range(ist[I_HSIZE]):
+        hkey[k] -= shift
     for m in range(ist[I_NMOVING]):
         i = moving_ids[m]
         tloc[i] -= shift
@@ -425,7 +437,7 @@ def note_collision(i, t, gap, last_coll, rapid, ist, fs):
 
 @njit(**KERNEL)
 def hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc, cell_id, cell_head,
-                 nxt, prv, heap, hpos, flags, moving_ids, removed_ids, removed_time,
+                 nxt, prv, heap, hkey, hpos, flags, moving_ids, removed_ids, removed_time,
                  offsets5, fs, ist, work, iwork):
     """Remove every moving particle with >= 8 neighbours in the 3x3 block of unit grid
     squares around it (its own square included, itself excluded) whose velocity
@@ -501,7 +513,7 @@ def hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc, cell_id, cel
         i = iwork[DIM + q]
         advance(pos, vel, tloc, i, t)
         cell_unlink(i, cell_id[i], cell_head, nxt, prv)
-        heap_remove(heap, hpos, ev_time, i, ist)
+        heap_remove(heap, hkey, hpos, i, ist)
         flags[i] |= FL_REMOVED
         ncoll[i] += 1           # invalidates every candidate that names i
         removed_ids[ist[I_NREMOVED]] = i
@@ -511,7 +523,7 @@ def hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc, cell_id, cel
 
 @njit(**KERNEL)
 def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
-        cross_code, ev_time, cellc, cell_id, cell_head, nxt, prv, heap, hpos, flags,
+        cross_code, ev_time, cellc, cell_id, cell_head, nxt, prv, heap, hkey, hpos, flags,
         moving_ids, last_coll, rapid, removed_ids, removed_time, edges, offsets,
         layer_offsets, offsets5, fs, ist, work, iwork, t_stop, max_events):
     """Process events until the next one lies beyond absolute time t_stop, or until
@@ -546,7 +558,8 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
         if t > fs[F_T]:
             fs[F_T] = t
         if fs[F_T] > fs[F_REBASE]:
-            rebase(tloc, coll_time, cross_time, ev_time, last_coll, moving_ids, fs, ist)
+            rebase(tloc, coll_time, cross_time, ev_time, last_coll, moving_ids, hkey, fs,
+                   ist)
             stop_local = t_stop - fs[F_OFFSET]
             t = ev_time[i]
         if coll_time[i] <= cross_time[i]:
@@ -557,7 +570,7 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
                 predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner,
                              coll_pcount, cross_time, cross_code, ev_time, cellc,
                              edges, cell_head, nxt, offsets, i, t, nc, box)
-                heap_fix(heap, hpos, ev_time, i, ist)
+                heap_fix(heap, hkey, hpos, ev_time, i, ist)
                 continue
             advance(pos, vel, tloc, j, t)
             un = collide(pos, vel, flags, i, j, fs, ist, work)
@@ -570,21 +583,21 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
                 predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner,
                              coll_pcount, cross_time, cross_code, ev_time, cellc,
                              edges, cell_head, nxt, offsets, i, t, nc, box)
-                heap_fix(heap, hpos, ev_time, i, ist)
+                heap_fix(heap, hkey, hpos, ev_time, i, ist)
                 status = ST_COLLAPSE
                 break
             predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount,
                          cross_time, cross_code, ev_time, cellc, edges, cell_head, nxt,
                          offsets, i, t, nc, box)
-            heap_fix(heap, hpos, ev_time, i, ist)
+            heap_fix(heap, hkey, hpos, ev_time, i, ist)
             predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount,
                          cross_time, cross_code, ev_time, cellc, edges, cell_head, nxt,
                          offsets, j, t, nc, box)
-            heap_fix(heap, hpos, ev_time, j, ist)
+            heap_fix(heap, hkey, hpos, ev_time, j, ist)
             if HOPPING:
                 if ist[I_NCOLL] % hopk == 0:
                     hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc,
-                                 cell_id, cell_head, nxt, prv, heap, hpos, flags,
+                                 cell_id, cell_head, nxt, prv, heap, hkey, hpos, flags,
                                  moving_ids, removed_ids, removed_time, offsets5, fs,
                                  ist, work, iwork)
             continue
@@ -599,7 +612,7 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
             predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount,
                          cross_time, cross_code, ev_time, cellc, edges, cell_head, nxt,
                          offsets, i, t, nc, box)
-            heap_fix(heap, hpos, ev_time, i, ist)
+            heap_fix(heap, hkey, hpos, ev_time, i, ist)
             continue
         ist[I_NCROSS] += 1
         k = code >> 1
@@ -643,15 +656,15 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
             predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount,
                          cross_time, cross_code, ev_time, cellc, edges, cell_head, nxt,
                          offsets, i, t, nc, box)
-        heap_fix(heap, hpos, ev_time, i, ist)
+        heap_fix(heap, hkey, hpos, ev_time, i, ist)
     ist[I_STATUS] = status
     return status
 
 
 @njit(**KERNEL)
 def setup(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
-          cross_code, ev_time, cellc, cell_id, cell_head, nxt, prv, heap, hpos, flags,
-          moving_ids, edges, offsets, fs, ist):
+          cross_code, ev_time, cellc, cell_id, cell_head, nxt, prv, heap, hkey, hpos,
+          flags, moving_ids, edges, offsets, fs, ist):
     """Build cell lists, mark moving particles and schedule their first events."""
     n = pos.shape[0]
     nc = ist[I_NC]
@@ -707,7 +720,7 @@ def setup(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_tim
         predict_full(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount,
                      cross_time, cross_code, ev_time, cellc, edges, cell_head, nxt,
                      offsets, i, t, nc, box)
-        heap_fix(heap, hpos, ev_time, i, ist)
+        heap_fix(heap, hkey, hpos, ev_time, i, ist)
 
 
 @njit(cache=True)

@@ -22,13 +22,6 @@ import numpy as np
 
 from ._build import KernelConfig, load_kernels
 
-_FLOAT_STATE = ("pos", "vel", "tloc", "coll_time", "cross_time", "ev_time", "last_coll",
-                "removed_time", "fs")
-_INT_STATE = ("ncoll", "coll_partner", "coll_pcount", "cross_code", "cellc", "cell_id",
-              "cell_head", "nxt", "prv", "heap", "hpos", "flags", "moving_ids", "rapid",
-              "removed_ids", "ist")
-
-
 class InelasticCollapseError(RuntimeError):
     """The collapse guard fired: a particle took part in too many consecutive collisions
     that closed (almost) no gap, the signature of inelastic collapse. Event-driven
@@ -125,7 +118,7 @@ class Engine:
         s = {}
         s["pos"] = pos
         s["vel"] = vel
-        for name in ("tloc", "coll_time", "cross_time", "ev_time"):
+        for name in ("tloc", "coll_time", "cross_time", "ev_time", "hkey"):
             s[name] = np.zeros(n)
         s["last_coll"] = np.full(n, -np.inf)
         s["removed_time"] = np.zeros(n)
@@ -165,7 +158,7 @@ class Engine:
         k.setup(s["pos"], s["vel"], s["tloc"], s["ncoll"], s["coll_time"],
                 s["coll_partner"], s["coll_pcount"], s["cross_time"], s["cross_code"],
                 s["ev_time"], s["cellc"], s["cell_id"], s["cell_head"], s["nxt"],
-                s["prv"], s["heap"], s["hpos"], s["flags"], s["moving_ids"],
+                s["prv"], s["heap"], s["hkey"], s["hpos"], s["flags"], s["moving_ids"],
                 self.edges, self.offsets, fs, ist)
 
     # ---- running -------------------------------------------------------------------
@@ -174,7 +167,7 @@ class Engine:
         return (s["pos"], s["vel"], s["tloc"], s["ncoll"], s["coll_time"],
                 s["coll_partner"], s["coll_pcount"], s["cross_time"], s["cross_code"],
                 s["ev_time"], s["cellc"], s["cell_id"], s["cell_head"], s["nxt"],
-                s["prv"], s["heap"], s["hpos"], s["flags"], s["moving_ids"],
+                s["prv"], s["heap"], s["hkey"], s["hpos"], s["flags"], s["moving_ids"],
                 s["last_coll"], s["rapid"], s["removed_ids"], s["removed_time"],
                 self.edges, self.offsets, self.layer_offsets, self.offsets5, s["fs"],
                 s["ist"], self.work, self.iwork)

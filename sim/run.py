@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .configs import impulse, lattice_1d, number_for_phi, random_packing
+from .configs import impulse, lattice_1d, number_for_phi, random_packing, spatial_order
 from .engine import EffectSettings, Engine
 from .observables import derived, measure
 from .scene import Scene
@@ -93,8 +93,7 @@ def build_system(scene: Scene, seed: int) -> System:
         pos = random_packing(n_bg, box, d, rng, fixed=ip)
         # memory order follows space: neighbours in space are neighbours in memory
         bg = pos[n_imp:]
-        keys = tuple(np.floor(bg[:, k]) for k in range(d))
-        pos = np.vstack([ip, bg[np.lexsort(keys)]])
+        pos = np.vstack([ip, bg[spatial_order(bg)]])
         vel = np.zeros_like(pos)
         vel[:n_imp] = iv
     if walls:
