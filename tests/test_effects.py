@@ -1,0 +1,316 @@
+"""Optional effects of the simulator (paper Sec. "Effect of non-zero ambient temperature
+and three dimensional rim", and the restitution laws of Sec. "Model for Simulation"):
+ambient temperature (E/I particle types), hopping out of the plane, the power-law
+restitution, 3D runs, and that an effect which is off is absent from the kernel.
+
+Small versions run in the default suite; the longer measurements are under -m slow.
+Measured numbers quoted in docstrings come from runs on this machine (see docs/effects.md).
+"""
+import numpy as np
+import pytest
+
+from sim.engine import EffectSettings, Engine
+from sim.run import build_system, run_scene, sample_times
+from sim.scene import Scene
+
+QUICK = dict(name="fx", box=60.0, t_end=600.0, n_samples=15, seeds=(4,))
+STATE = ("pos", "vel", "ncoll")
+
+
+# ---- helpers ---------------------------------------------------------------------------
+def radius_I(system, box):
+    """Mean distance of the type-I particles (not removed) from the impulse point, with
+    the minimum image. (There is no 'radius_I' observable in sim.observables: in an
+    ambient scene every particle moves, so 'radius' is the radius of the whole gas.)"""
+    e = system.engine
+    fl = e.s["flags"]
+    sel = ((fl & e.k.FL_TYPE_I) != 0) & ((fl & e.k.FL_REMOVED) == 0)
+    x = e.positions(wrap=False).reshape(len(fl), -1)[sel] - system.centre
+    x -= box * np.round(x / box)
+    return float(np.sqrt(np.sum(x * x, axis=1)).mean())
+
+
+def n_type_I(engine):
+    return int(np.count_nonzero(engine.s["flags"] & engine.k.FL_TYPE_I))
+
+
+def radius_I_series(scene, seed):
+    """R_I(t) at the scene's sample times (t in t_c)."""
+    sy = build_system(scene, seed)
+    ts = sample_times(scene)
+    out = []
+    for t in ts:
+        sy.engine.run_until(t * sy.t_c)
+        out.append(radius_I(sy, scene.box))
+    return ts, np.array(out)
+
+
+def crossover_time(t, ratio, threshold=0.8):
+    """First time (log-interpolated) at which R_Lambda / R_0 falls below `threshold`."""
+    below = np.nonzero(ratio < threshold)[0]
+    if below.size == 0:
+        return np.inf
+    k = below[0]
+    if k == 0:
+        return t[0]
+    f = (ratio[k - 1] - threshold) / (ratio[k - 1] - ratio[k])
+    return float(np.exp(np.log(t[k - 1]) + f * (np.log(t[k]) - np.log(t[k - 1]))))
+
+
+def _exponent(t, R, lo, hi):
+    m = (t >= lo) & (t <= hi)
+    return np.polyfit(np.log(t[m]), np.log(R[m]), 1)[0]
+
+
+def _same_trajectory(a, b):
+    for name in STATE:
+        assert np.array_equal(a.s[name], b.s[name]), name
+
+
+def _two_body(u, r, delta, chi=None, types=None, box=50.0):
+    """Head-on pair along x with approach speed u; returns the outgoing relative speed
+    and the engine after the collision."""
+    pos = np.array([[10.0, 10.0], [12.0, 10.0]])
+    vel = np.array([[0.5 * u, 0.0], [-0.5 * u, 0.0]])
+    eff = EffectSettings(chi=chi, types=None if types is None else np.asarray(types))
+    e = Engine(pos, vel, box, restitution=r, delta=delta, effects=eff)
+    e.run_until(2.0 / u)           # contact at t = 1/u; afterwards they separate by < 1
+    assert e.collisions == 1
+    v = e.velocities
+    return v[1, 0] - v[0, 0], e
+
+
+# ---- 1. ambient temperature --------------------------------------------------------------
+def test_ambient_lambda_zero_is_bit_identical_to_plain_scene():
+    plain = Scene(**QUICK)
+    amb = plain.replace(effects={"ambient": {"lam": 0.0}})
+    a, b = build_system(plain, 4), build_system(amb, 4)
+    assert a.engine.k is not b.engine.k and b.engine.k.TYPES and not a.engine.k.TYPES
+    for t in (50.0, 300.0):
+        a.engine.run_until(t * a.t_c)
+        b.engine.run_until(t * b.t_c)
+        _same_trajectory(a.engine, b.engine)
+    assert a.engine.counter("events") == b.engine.counter("events")
+    # the flags differ by design: every moving particle is type I in the ambient run
+    fa, fb = a.engine.s["flags"], b.engine.s["flags"]
+    moving = (fa & a.engine.k.FL_MOVING) != 0
+    assert np.array_equal(moving, (fb & b.engine.k.FL_MOVING) != 0)
+    assert np.array_equal(moving, (fb & b.engine.k.FL_TYPE_I) != 0)
+    ra, rb = run_scene(plain), run_scene(amb)
+    assert ra.series.keys() == rb.series.keys()
+    for k in ra.series:
+        assert np.array_equal(ra.series[k], rb.series[k]), k
+
+
+def test_ambient_background_is_thermal():
+    lam = 0.05
+    scene = Scene(**{**QUICK, "box": 80.0}, effects={"ambient": {"lam": lam}})
+    sy = build_system(scene, 4)
+    e = sy.engine
+    typ = (e.s["flags"] & e.k.FL_TYPE_I) != 0
+    assert typ.sum() == 4 and np.all(typ[:4])
+    v = e.velocities[~typ] / scene.v0
+    n = len(v)
+    # momentum: zero before relaxation (exactly, up to round-off), the few particles that
+    # made room for the impulse carry away a little
+    p = np.linalg.norm(v.sum(axis=0)) / (n * lam)
+    assert p < 0.01, p
+    v2 = np.mean(np.sum(v ** 2, axis=1))
+    assert v2 / lam ** 2 == pytest.approx(1.0, rel=0.03)
+    c = v[:, 0] - v[:, 0].mean()
+    kurt = np.mean(c ** 4) / np.mean(c ** 2) ** 2
+    assert abs(kurt - 3.0) < 0.4, kurt         # Maxwell: 3; sd ~ sqrt(24/n) ~ 0.1
+    assert sy.info["ambient_removed_overlapping"] >= 0
+
+
+def test_ambient_types_spread_and_elastic_energy_conservation():
+    lam = 0.05
+    scene = Scene(**QUICK, effects={"ambient": {"lam": lam}})
+    sy = build_system(scene, 4)
+    e = sy.engine
+    counts = [n_type_I(e)]
+    for t in (10.0, 50.0, 200.0):
+        e.run_until(t * sy.t_c)
+        counts.append(n_type_I(e))
+    assert counts[0] == 4
+    assert all(b >= a for a, b in zip(counts, counts[1:])) and counts[-1] > 100, counts
+    # restitution 1: nothing is lost, I or E
+    el = build_system(scene.replace(restitution=1.0), 4).engine
+    e0 = 0.5 * np.sum(el.s["vel"] ** 2)
+    el.run_until(200.0 * sy.t_c)
+    assert el.collisions > 10_000
+    assert 0.5 * np.sum(el.s["vel"] ** 2) == pytest.approx(e0, rel=1e-12)
+
+
+def test_ambient_collision_rules_two_body():
+    """E-E elastic even above delta; E-I inelastic and the E becomes I; I-I inelastic."""
+    u, r, delta = 1.0, 0.1, 1e-4
+    out, e = _two_body(u, r, delta, types=[0, 0])
+    assert out == pytest.approx(u, rel=1e-12)
+    assert n_type_I(e) == 0
+    assert e.counter("delta_rule") == 0
+    for types in ([1, 0], [0, 1], [1, 1]):
+        out, e = _two_body(u, r, delta, types=types)
+        assert out == pytest.approx(r * u, rel=1e-12)
+        assert n_type_I(e) == 2
+    out, e = _two_body(1e-5, r, delta, types=[1, 0])     # I involved, below delta
+    assert out == pytest.approx(1e-5, rel=1e-12)
+    assert e.counter("delta_rule") == 1
+
+
+def test_ambient_crossover_ordering_small():
+    """R_I(t) / R_0(t) falls below 0.8 earlier for larger Lambda.
+
+    Measured (box 70, seeds 1, 2, t <= 160 t_c): see docs/effects.md; the two points
+    give a log-log slope near -3/2 but the small run only asserts the ordering and a
+    generous slope window; the slow test measures the exponent."""
+    base = Scene(name="amb-x", box=70.0, t_end=160.0, n_samples=30, seeds=(1, 2),
+                 effects={"ambient": {"lam": 0.0}})
+    ts, R0 = _mean_RI(base)
+    lams = (0.2, 0.1)
+    tx = [crossover_time(ts, _mean_RI(base.replace(effects={"ambient": {"lam": l}}))[1] / R0)
+          for l in lams]
+    print("t_x", tx)
+    assert tx[0] < tx[1] < np.inf, tx
+    slope = np.log(tx[1] / tx[0]) / np.log(lams[1] / lams[0])
+    assert -2.5 < slope < -0.8, (tx, slope)
+
+
+def _mean_RI(scene):
+    rows = []
+    for s in scene.seeds:
+        ts, R = radius_I_series(scene, s)
+        rows.append(R)
+    return ts, np.mean(rows, axis=0)
+
+
+@pytest.mark.slow
+def test_ambient_crossover_exponent_large():
+    """Measured (box 100, seeds 1, 2, t <= 3000 t_c): t_x = 27, 82, 245, 560 for Lambda =
+    0.2, 0.1, 0.05, 0.025: slope -1.46 (theory: t_x ~ Lambda^(-3/2))."""
+    base = Scene(name="amb-x", box=100.0, t_end=3000.0, n_samples=40, seeds=(1, 2),
+                 effects={"ambient": {"lam": 0.0}})
+    ts, R0 = _mean_RI(base)
+    lams = (0.2, 0.1, 0.05, 0.025)
+    tx = [crossover_time(ts, _mean_RI(base.replace(effects={"ambient": {"lam": l}}))[1] / R0)
+          for l in lams]
+    slope = np.polyfit(np.log(lams), np.log(tx), 1)[0]
+    print("t_x", tx, "slope", slope)
+    assert abs(slope + 1.5) < 0.3, (tx, slope)
+
+
+# ---- 2. hopping ----------------------------------------------------------------------------
+def test_hopping_that_never_removes_is_bit_identical():
+    plain = Scene(**QUICK)
+    hop = plain.replace(effects={"hopping": {"kappa": 1e9, "every": 10}})
+    a, b = build_system(plain, 4), build_system(hop, 4)
+    for t in (50.0, 600.0):
+        a.engine.run_until(t * a.t_c)
+        b.engine.run_until(t * b.t_c)
+        _same_trajectory(a.engine, b.engine)
+    assert b.engine.counter("removed") == 0
+    assert b.engine.counter("hop_tests") == b.engine.collisions // 10 > 100
+    assert a.engine.counter("hop_tests") == 0
+
+
+HOP = dict(name="hop", box=100.0, phi=0.4, t_end=1500.0, n_samples=30, seeds=(1,),
+           observables=("radius", "moving", "removed"))
+
+
+def test_hopping_removes_and_slows_the_late_growth():
+    """kappa = 0.2: particles are removed and the late exponent falls below the plain
+    scene's (measured numbers in docs/effects.md)."""
+    plain = Scene(**HOP)
+    hop = plain.replace(effects={"hopping": {"kappa": 0.2, "every": 100}})
+    rp, rh = run_scene(plain), run_scene(hop)
+    assert rp.series["removed"][-1] == 0
+    assert rh.series["removed"][-1] > 50
+    assert np.all(np.diff(rh.series["removed"]) >= 0)
+    lo, hi = 100.0, 1500.0
+    assert rp.series["radius"][-1] < plain.box / 3
+    ap = _exponent(rp.t, rp.series["radius"], lo, hi)
+    ah = _exponent(rh.t, rh.series["radius"], lo, hi)
+    assert ah < ap - 0.01, (ap, ah)
+
+
+def test_hopping_every_50_vs_100_close():
+    base = Scene(**HOP).replace(effects={"hopping": {"kappa": 0.2, "every": 100}})
+    r100 = run_scene(base)
+    r50 = run_scene(base.replace(effects={"hopping": {"kappa": 0.2, "every": 50}}))
+    rel = np.abs(r50.series["radius"] / r100.series["radius"] - 1)
+    assert rel.max() < 0.03, rel.max()
+
+
+# ---- 3. restitution laws ---------------------------------------------------------------------
+@pytest.mark.parametrize("chi", [0.2, 0.5, 1.0])
+def test_power_law_restitution_two_body(chi):
+    r, delta = 0.1, 1e-2
+    for u in (1e-4, 1e-3, 3e-3, 1e-2 * 0.999, 1e-2 * 1.001, 0.1, 1.0):
+        out, e = _two_body(u, r, delta, chi=chi)
+        expect = 1.0 - (1.0 - r) * min(1.0, (u / delta) ** chi)
+        assert out == pytest.approx(expect * u, rel=1e-12), (u, out / u, expect)
+        assert e.k.LAW == 1
+        assert e.counter("delta_rule") == 0
+
+
+def test_step_law_two_body():
+    r, delta = 0.1, 1e-2
+    for u, rr in ((1e-3, 1.0), (0.999e-2, 1.0), (1.001e-2, r), (1.0, r)):
+        out, e = _two_body(u, r, delta)
+        assert e.k.LAW == 0
+        assert out == pytest.approx(rr * u, rel=1e-12), (u, out / u)
+        assert e.counter("delta_rule") == (1 if rr == 1.0 else 0)
+
+
+def test_power_law_scene_runs():
+    s = Scene(**QUICK, effects={"restitution_law": {"chi": 0.2}})
+    res = run_scene(s)
+    assert build_system(s, 4).engine.k.LAW == 1
+    assert res.series["radius"][-1] > res.series["radius"][0]
+    assert np.all(np.diff(res.series["energy"]) <= 1e-15)
+
+
+# ---- 4. three dimensions -----------------------------------------------------------------------
+D3 = dict(name="d3", dim=3, box=50.0, t_end=1000.0, n_samples=20, seeds=(2,),
+          observables=("radius", "moving", "radial_momentum", "energy", "collisions"))
+
+
+def test_3d_scene_grows_with_radial_momentum_plateau():
+    """Measured (box 50, seed 2, r = 0.1, delta = 1e-4): over t = 100..1000 t_c the radial
+    momentum grows as t^0.10 (nearly constant; elastic would be ~t^0.5) and R ~ t^0.242
+    (momentum conservation in 3D: 1/(d+1) = 1/4)."""
+    res = run_scene(Scene(**D3))
+    R, p, t = res.series["radius"], res.series["radial_momentum"], res.t
+    assert np.all(np.diff(R[t >= 3]) > 0)
+    assert R[-1] < D3["box"] / 3
+    m = t >= 100
+    slope = np.polyfit(np.log(t[m]), np.log(p[m]), 1)[0]
+    assert 0 <= slope < 0.15, slope
+    alpha = _exponent(t, R, 100, 1000)
+    assert abs(alpha - 0.25) < 0.03, alpha
+
+
+def test_3d_elastic_energy_conserved():
+    s = Scene(**{**D3, "t_end": 100.0}, restitution=1.0, delta=0.0)
+    sy = build_system(s, 2)
+    e0 = 0.5 * np.sum(sy.engine.s["vel"] ** 2)
+    sy.engine.run_until(100.0 * sy.t_c)
+    assert sy.engine.collisions > 10_000
+    assert 0.5 * np.sum(sy.engine.s["vel"] ** 2) == pytest.approx(e0, rel=1e-12)
+    assert sy.engine.k.DIM == 3
+
+
+# ---- 5. effects cost nothing when off -------------------------------------------------------------
+def test_effects_off_are_not_compiled_in():
+    plain = build_system(Scene(**QUICK), 4).engine
+    assert plain.k.HOPPING is False and plain.k.TYPES is False and plain.k.LAW == 0
+    hop = build_system(Scene(**QUICK, effects={"hopping": {"kappa": 0.2}}), 4).engine
+    amb = build_system(Scene(**QUICK, effects={"ambient": {"lam": 0.0}}), 4).engine
+    law = build_system(Scene(**QUICK, effects={"restitution_law": {"chi": 0.2}}), 4).engine
+    mods = {id(m.k) for m in (plain, hop, amb, law)}
+    assert len(mods) == 4
+    assert hop.k.HOPPING is True and hop.k.TYPES is False
+    assert amb.k.TYPES is True and amb.k.HOPPING is False
+    assert law.k.LAW == 1 and not law.k.HOPPING and not law.k.TYPES
+    # same configuration, same module
+    assert build_system(Scene(**QUICK), 5).engine.k is plain.k
