@@ -116,3 +116,19 @@ def test_radial_momentum_plateau_inelastic_vs_sqrt_growth_elastic():
     # 0.17, 0.040, 0.040 over t = 300..3000 t_c; an order of magnitude below sqrt(t))
     assert slopes[-1] < 0.06, slopes
     assert slopes[0] > 3 * slopes[-1], slopes
+
+
+def test_dense_rim_never_overlaps():
+    """The rim packs disks close to contact with tiny relative speeds: the hard case for
+    round-off. Overlaps left by round-off must stay at round-off level."""
+    from sim.engine import closest_pair
+    from sim.run import build_system
+    scene = Scene(name="rim", box=100.0, t_end=700.0, seeds=(5,))
+    system = build_system(scene, 5)
+    eng = system.engine
+    worst = np.inf
+    for t in np.geomspace(10, 700, 8):
+        eng.run_until(t * system.t_c)
+        worst = min(worst, closest_pair(eng.positions(), scene.box)[2])
+    assert eng.counter("delta_rule") > 1000          # the rim really formed
+    assert worst > 1.0 - 1e-10, worst
