@@ -42,7 +42,7 @@ FIGURES = {
     2: ("radial_momentum", "radial momentum vs t", [
         Variant("delta = 1e-2", {"delta": 1e-2}),
         Variant("delta = 1e-4", {"delta": 1e-4}),
-        Variant("delta = 1e-6", {"delta": 1e-6}),
+        Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}),
         Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}),
     ]),
     3: ("radius_bck", "R(t) vs BCK and t^(1/3)", [Variant("r = 0.1")]),
@@ -229,8 +229,9 @@ def figure_2(scale, figdir, data_dir):
         if not late.any():
             late = t >= t[-1] / 10
         if v.changes.get("restitution", 0.1) >= 1:
-            fit = _fit(t, p, e, ("power",), (t[-1] / 30, t[-1]))[0]
-            nums[f"{v.label}: exponent of P(t) (paper 1/2)"] = _fmt(
+            hi = min(tp, t[-1])   # before the elastic front meets its periodic images
+            fit = _fit(t, p, e, ("power",), (max(t[0], hi / 30), hi))[0]
+            nums[f"{v.label}: exponent of P(t) before periodic images (paper 1/2)"] = _fmt(
                 fit.value("alpha"), fit.stderr("alpha"))
         else:
             nums[f"{v.label}: late plateau of P (mean over last decade, m v0)"] = _fmt(
