@@ -3,14 +3,14 @@
 Definitions (positions relative to the impulse point, minimum image in a periodic box;
 "moving" = particles that have been set in motion, i.e. took part in a collision or
 carried the impulse, excluding particles removed by hopping; lengths in diameters,
-velocities in units of v0, mass 1):
+velocities in the unit of v0 and delta, mass 1):
 
 radius            mean distance <|r|> of the moving particles           (diameters)
 radius_rms        sqrt(<|r|^2>) over the moving particles                (diameters)
 radius_front      mean distance of the outer 10% of the moving particles (diameters)
 moving            number of moving particles
-radial_momentum   sum over moving particles of v . r_hat                (m v0)
-energy            kinetic energy sum of v^2 / 2 over all particles        (m v0^2)
+radial_momentum   sum over moving particles of v . r_hat         (mass * velocity)
+energy            kinetic energy sum of v^2 / 2 over all particles (mass * velocity^2)
 collisions        cumulative pair collisions
 delta_rule        cumulative collisions made elastic by the low-speed rule
 removed           cumulative particles removed by hopping

@@ -1,7 +1,8 @@
 """Run scenes: build the system, sample observables, snapshots, checkpoints, ensembles.
 
 Times in every output are in units of t_c = 1 / (v0 n^(1/d)) (n the number density of
-all particles), lengths in particle diameters, velocities in units of v0 and masses in
+all particles), lengths in particle diameters, velocities in the unit of v0 and delta
+(the paper's: v0 = 1 by default, delta = 1e-4 absolute) and masses in
 particle masses.
 
 Output of a run or an ensemble is one ``.npz`` file of arrays plus a ``.json`` sidecar
@@ -118,7 +119,7 @@ def build_system(scene: Scene, seed: int) -> System:
         hopping_every=int(scene.effects.get("hopping", {}).get("every", 100)),
         chi=scene.effects["restitution_law"]["chi"] if "restitution_law" in scene.effects else None,
     )
-    eng = Engine(pos, vel, box, restitution=scene.restitution, delta=scene.delta * scene.v0,
+    eng = Engine(pos, vel, box, restitution=scene.restitution, delta=scene.delta,
                  walls=walls, cell_size=scene.cell_size, effects=effects)
     info["n_particles"] = n
     info["n_impulse"] = n_imp
@@ -292,8 +293,8 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress: bool = False,
 
 
 UNITS = {"t": "t_c = 1/(v0 n^(1/d))", "length": "particle diameter",
-         "velocity": "v0", "mass": "particle mass", "energy": "m v0^2",
-         "radial_momentum": "m v0"}
+         "velocity": "the unit of v0 and delta", "mass": "particle mass",
+         "energy": "mass * velocity^2", "radial_momentum": "mass * velocity"}
 
 
 def _snapshot(eng, ts, t_c):

@@ -6,8 +6,9 @@ snapshot times, and the optional effects. Only what a scene names is built: an e
 that is not named is not compiled into the kernel at all.
 
 Units in a scene: lengths in particle diameters; **times in units of the initial mean
-collision time t_c = 1 / (v0 n^(1/d))**, n = N / box^d the number density; velocities in
-units of v0 (v0 itself sets the engine's velocity unit).
+collision time t_c = 1 / (v0 n^(1/d))**, n = N / box^d the number density; velocities (v0, delta) in one
+unit of their own: delta is absolute, as in the paper (delta = 1e-4 with v0 = 1 by
+default), so changing v0 at fixed delta changes the physics through delta / v0.
 """
 from __future__ import annotations
 
