@@ -21,6 +21,8 @@ def register(sub) -> None:
     p.add_argument("--checkpoint", default=None,
                    help="checkpoint file (single seed only); with --resume, continue it")
     p.add_argument("--resume", action="store_true", help="continue from --checkpoint")
+    p.add_argument("--checkpoint-every", type=float, default=60.0, metavar="SECONDS",
+                   help="wall seconds between checkpoints (default 60)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_simulate)
 
@@ -85,7 +87,7 @@ def _simulate(args) -> int:
                   file=sys.stderr)
             return 2
         run = run_scene(scene, scene.seeds[0], progress=progress, checkpoint=args.checkpoint,
-                        resume=args.resume)
+                        resume=args.resume, checkpoint_every=args.checkpoint_every)
         result = EnsembleResult(scene, [run])
     else:
         ex = make_executor(args.executor, args.workers)

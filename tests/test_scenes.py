@@ -208,3 +208,30 @@ def test_two_shocks_until_fronts_meet():
     assert 0.3 * 48 < each[np.argmax(~apart) - 1].mean() < 48, (t_meet, each)
     with pytest.raises(ValueError, match="impulse_points"):
         Scene(name="bad", impulse_points=((0.5,),))
+
+
+def test_ctrl_c_leaves_a_valid_partial_file(tmp_path):
+    import signal
+    import time as _time
+    s = Scene(name="long", box=300.0, t_end=1e7, n_samples=60, seeds=(1,),
+              observables=("radius", "moving"))
+    p = tmp_path / "long.toml"
+    s.save(p)
+    out = tmp_path / "long.npz"
+    proc = subprocess.Popen([sys.executable, "-m", "shock_cli", "simulate", str(p), "-o",
+                             str(out), "--checkpoint", str(tmp_path / "ck.npz"),
+                             "--checkpoint-every", "0.2", "-q"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = _time.time() + 300
+    while not (tmp_path / "ck.npz").exists():   # the run is under way
+        assert _time.time() < deadline and proc.poll() is None
+        _time.sleep(0.1)
+    _time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    arrays, meta = read_result(out)
+    assert meta["status"] == "interrupted"
+    assert 0 < len(arrays["t"]) < 60 and arrays["radius_mean"].shape == arrays["t"].shape
+    with np.load(tmp_path / "ck.npz") as ck:       # and the checkpoint can resume
+        assert int(ck["next_sample"]) == len(arrays["t"])
