@@ -14,6 +14,8 @@ energy            kinetic energy sum of v^2 / 2 over all particles (mass * veloc
 collisions        cumulative pair collisions
 delta_rule        cumulative collisions made elastic by the low-speed rule
 removed           cumulative particles removed by hopping
+radius_I          mean distance of the type-I particles (ambient effect)   (diameters)
+count_I           number of type-I particles (ambient effect)
 
 With several impulse points (scene.impulse_points) the single-shock observables refer to
 the mean of the points (the merged disturbance), and:
@@ -45,6 +47,8 @@ OBSERVABLES = {
     "collisions": "counter",
     "delta_rule": "counter",
     "removed": "counter",
+    "radius_I": "types",
+    "count_I": "types",
     "radius_each": "geometry",
     "moving_each": "geometry",
     "fronts_met": "geometry",
@@ -84,6 +88,18 @@ def measure(engine, t_engine, centre, box, names, periodic=True, centres=None) -
             with np.errstate(invalid="ignore", divide="ignore"):
                 rhat = np.where(r[:, None] > 0, x / r[:, None], 0.0)
             out["radial_momentum"] = float(np.sum(v * rhat))
+    if "radius_I" in names or "count_I" in names:
+        flags = engine.s["flags"]
+        ids = np.flatnonzero(((flags & engine.k.FL_TYPE_I) != 0)
+                             & ((flags & engine.k.FL_REMOVED) == 0))
+        x = engine.positions(t_engine, wrap=False)
+        x = x.reshape(len(x), -1)[ids] - centre
+        if periodic:
+            x -= box * np.round(x / box)
+        if "radius_I" in names:
+            out["radius_I"] = float(np.sqrt(np.sum(x * x, axis=1)).mean()) if len(ids) else 0.0
+        if "count_I" in names:
+            out["count_I"] = len(ids)
     if "energy" in names:
         out["energy"] = float(0.5 * np.sum(engine.s["vel"] ** 2))
     for n, c in (("moving", "moving"), ("collisions", "collisions"),

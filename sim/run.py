@@ -110,7 +110,7 @@ def build_system(scene: Scene, seed: int) -> System:
         types[:n_imp] = 1
         if lam > 0:
             pos, vel, types, removed = _ambient_background(
-                scene, pos, vel, n_imp, lam, amb["relax_time"] * t_c, rng, walls)
+                scene, pos, vel, n_imp, lam, amb["relax_time"] * t_c / lam, rng, walls)
             info["ambient_removed_overlapping"] = removed
             n = len(pos)
     effects = EffectSettings(
@@ -129,7 +129,9 @@ def build_system(scene: Scene, seed: int) -> System:
 
 def _ambient_background(scene, pos, vel, n_imp, lam, relax_time, rng, walls):
     """Thermalise the background at <v^2> = lam^2 v0^2 (Maxwell-Boltzmann, zero total
-    momentum, then relaxed by running the elastic gas), then put the impulse back."""
+    momentum, then relaxed by running the elastic gas for `relax_time` engine units,
+    i.e. the scene's relax_time in thermal collision times t_c / lam), then put the
+    impulse back."""
     d = scene.dim
     bg = pos[n_imp:].copy()
     vb = rng.normal(size=bg.shape)

@@ -36,6 +36,9 @@ class Scene:
 
     effects : mapping effect name -> mapping of its parameters; the known effects and
         their defaults are in ``sim.scene.EFFECTS``; unknown names or keys are errors.
+        ambient: lam = Lambda (<v^2> = lam^2 v0^2), relax_time in thermal collision
+        times t_c / lam; hopping: kappa, every (collisions between tests);
+        restitution_law: chi (1 - r(u) = (1 - r) min(1, (u / delta)^chi)).
     """
 
     name: str = "scene"

@@ -20,8 +20,8 @@ STATE = ("pos", "vel", "ncoll")
 # ---- helpers ---------------------------------------------------------------------------
 def radius_I(system, box):
     """Mean distance of the type-I particles (not removed) from the impulse point, with
-    the minimum image. (There is no 'radius_I' observable in sim.observables: in an
-    ambient scene every particle moves, so 'radius' is the radius of the whole gas.)"""
+    the minimum image, computed here independently of the 'radius_I' observable (in an
+    ambient scene every particle moves, so 'radius' is the radius of the whole gas)."""
     e = system.engine
     fl = e.s["flags"]
     sel = ((fl & e.k.FL_TYPE_I) != 0) & ((fl & e.k.FL_REMOVED) == 0)
@@ -315,3 +315,15 @@ def test_effects_off_are_not_compiled_in():
     assert law.k.LAW == 1 and not law.k.HOPPING and not law.k.TYPES
     # same configuration, same module
     assert build_system(Scene(**QUICK), 5).engine.k is plain.k
+
+
+def test_radius_I_observable_matches_direct_computation():
+    from sim.observables import measure
+    scene = Scene(**{**QUICK, "box": 60.0}, effects={"ambient": {"lam": 0.05}},
+                  observables=("radius_I", "count_I", "radius"))
+    sy = build_system(scene, 4)
+    sy.engine.run_until(100 * sy.t_c)
+    obs = measure(sy.engine, sy.engine.time, sy.centre, scene.box, scene.observables)
+    assert obs["count_I"] == n_type_I(sy.engine) > 4
+    assert obs["radius_I"] == pytest.approx(radius_I(sy, scene.box), rel=1e-12)
+    assert obs["radius"] > obs["radius_I"]      # the whole thermal gas moves
