@@ -39,8 +39,9 @@ import time  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
 
+import sim.configs  # noqa: E402
 from sim.configs import impulse, number_for_phi, random_packing  # noqa: E402
-from sim.engine import Engine  # noqa: E402
+from sim.engine import Engine as _Engine  # noqa: E402
 
 PHI = 0.2
 R_SHOCK = 0.1
@@ -81,8 +82,23 @@ def diff(a: dict, b: dict) -> dict:
     return {k: b[k] - a[k] for k in a}
 
 
+ORDER = {"name": "morton" if hasattr(sim.configs, "spatial_order") else "row"}
+KERNELS: set = set()
+
+
+def Engine(*args, **kwargs):
+    """sim.engine.Engine, remembering which generated kernel module it runs."""
+    eng = _Engine(*args, **kwargs)
+    KERNELS.add(eng.k.__name__)
+    return eng
+
+
 def spatial_order(pos: np.ndarray) -> np.ndarray:
-    """Row-major order of unit cells (y rows, x fastest: the engine's cell numbering)."""
+    """Memory order that follows space: the project's sim.configs.spatial_order (Z-order
+    of unit cells) with --order morton, else row-major unit cells (y rows, x fastest:
+    the engine's cell numbering)."""
+    if ORDER["name"] == "morton":
+        return sim.configs.spatial_order(pos)
     return np.lexsort((np.floor(pos[:, 0]), np.floor(pos[:, 1])))
 
 
@@ -152,6 +168,17 @@ def load() -> str:
     return f"{a:.2f} {b:.2f} {c:.2f}"
 
 
+def machine_busy() -> float | None:
+    """CPU seconds all processes on the machine have used (from /proc/stat), or None."""
+    try:
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+    return (v[0] + v[1] + v[2] + v[5] + v[6]) / hz   # user nice system irq softirq
+
+
 def cpu_model() -> str:
     try:
         with open("/proc/cpuinfo") as f:
@@ -164,12 +191,17 @@ def cpu_model() -> str:
 
 
 def git_commit() -> str:
+    """Short HEAD hash, with '+ uncommitted changes in sim/' when the tree differs."""
+    here = os.path.dirname(os.path.abspath(__file__))
     try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, cwd=os.path.dirname(os.path.abspath(__file__)),
-                              check=True).stdout.strip()
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, cwd=here, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "../sim"],
+                               capture_output=True, text=True, cwd=here,
+                               check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+    return head + (" + uncommitted changes in sim/" if dirty else "")
 
 
 def machine_header(argv) -> str:
@@ -183,6 +215,9 @@ def machine_header(argv) -> str:
         f"- software: Python {platform.python_version()}, numpy {np.__version__}, numba "
         f"{numba.__version__}, NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}, "
         f"git {git_commit()}",
+        f"- memory order of the background particles: {ORDER['name']}"
+        + (" (sim.configs.spatial_order)" if ORDER["name"] == "morton" else
+           " (np.lexsort by floor(y), floor(x))"),
         f"- load average at start (1/5/15 min): {load()}",
     ])
 
@@ -227,7 +262,7 @@ def bench_gas(args, emit):
                      f"t = 1..2 {cw2.wall:.2f} s; window t = 2..{2 + window:.1f}")
         del eng
     emit("## (a) Elastic disk gas, phi = 0.2\n")
-    emit("Random packing sorted by cell, Gaussian velocities, zero momentum, unit rms "
+    emit("Random packing in the memory order above, Gaussian velocities, zero momentum, unit rms "
          "speed; warm-up to t = 2 (time unit: diameter / rms speed), then a window sized "
          f"to ~{target:.0e} collisions. M = 10^6 per second of wall time. "
          "'vs C' = this engine's collisions/s (wall) over the fastest C code's; "
@@ -438,11 +473,17 @@ def main(argv=None):
     ap.add_argument("--out", metavar="FILE", help="also write the tables as markdown")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--only", default="abcd", help="sections to run, e.g. 'ab' (default abcd)")
+    ap.add_argument("--order", choices=("morton", "row"), default=ORDER["name"],
+                    help="memory order of the background particles (default: the "
+                         "project's sim.configs.spatial_order when it exists)")
     ap.add_argument("--pin", type=int, metavar="CPU", default=None,
                     help="pin the process to this CPU (os.sched_setaffinity)")
     args = ap.parse_args(argv)
     if args.pin is not None:
         os.sched_setaffinity(0, {args.pin})
+    if args.order == "morton" and not hasattr(sim.configs, "spatial_order"):
+        ap.error("this checkout has no sim.configs.spatial_order; use --order row")
+    ORDER["name"] = args.order
     args.gas_collisions = 1e6 if args.quick else 4e6
     args.cell_collisions = 6e5 if args.quick else 3e6
     args.cell_reps = 2 if args.quick else 3
@@ -461,10 +502,18 @@ def main(argv=None):
                 "d": bench_cell_size}
     with Clock() as total:
         for key in args.only:
+            m0 = machine_busy()
             with Clock() as c:
                 sections[key](args, emit)
-            emit(f"_section ({key}): {c.wall:.1f} s wall, load average now {load()}_\n")
-    emit(f"Total {total.wall:.1f} s wall; load average at the end (1/5/15 min): {load()}")
+            m1 = machine_busy()
+            other = ""
+            if m0 is not None and m1 is not None:
+                other = (f"; other processes used {max(m1 - m0 - c.cpu, 0.0):.1f} CPU-s of "
+                         f"the {os.cpu_count() * c.wall:.1f} available")
+            emit(f"_section ({key}): {c.wall:.1f} s wall, {c.cpu:.1f} s CPU of this process"
+                 f"{other}; load average now {load()}_\n")
+    emit(f"Total {total.wall:.1f} s wall; load average at the end (1/5/15 min): {load()}; "
+         f"kernel module(s) run: {', '.join(sorted(KERNELS))}")
     if args.out:
         with open(args.out, "w") as f:
             f.write("\n".join(chunks) + "\n")
