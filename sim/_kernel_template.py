@@ -72,7 +72,9 @@ I_COLLAPSE_I = 12 # particle that triggered the collapse guard
 I_COLLAPSE_COUNT = 13
 I_NREBASE = 14
 I_NHOPTESTS = 15
-NI = 16
+I_HOPSCOPE = 16   # hopping schedule: 0 all moving particles every K collisions (paper),
+                  # 1 each particle after every K-th of its own collisions
+NI = 17
 
 # flags
 FL_MOVING = 1     # has moved (is in moving_ids)
@@ -436,89 +438,100 @@ def note_collision(i, t, gap, last_coll, rapid, ist, fs):
 
 
 @njit(**KERNEL)
-def hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc, cell_id, cell_head,
-                 nxt, prv, heap, hkey, hpos, flags, moving_ids, removed_ids, removed_time,
-                 offsets5, fs, ist, work, iwork):
-    """Remove every moving particle with >= 8 neighbours in the 3x3 block of unit grid
-    squares around it (its own square included, itself excluded) whose velocity
-    satisfies (v - v_cm).v_cm_hat > kappa |v_cm|, v_cm the mean velocity of it and its
-    neighbours (paper Sec. "Effect of ... three dimensional rim").
+def hop_decide(pos, vel, tloc, cellc, cell_head, nxt, offsets5, i, fs, ist, work, iwork):
+    """True if particle i hops out of the plane now: it has >= 8 neighbours in the 3x3
+    block of unit grid squares around it (its own square included, itself excluded) and
+    (v - v_cm).v_cm_hat > kappa |v_cm|, v_cm the mean velocity of it and its neighbours
+    (paper Sec. "Effect of ... three dimensional rim").
 
     Positions are synchronised to the current time without moving anybody. Cells have
     side >= 1 but the unit squares of the 3x3 block reach 2 diameters away, so the scan
-    covers the 5^DIM block of cells. All particles are tested at one instant and removed
-    afterwards. Scratch: work[>= 3 DIM] floats, iwork[>= N + DIM] ints.
+    covers the 5^DIM block of cells. Scratch: work[>= 2 DIM] floats, iwork[>= DIM] ints.
     """
     t = fs[F_T]
     box = fs[F_BOX]
     half = 0.5 * box
     nc = ist[I_NC]
-    kappa = fs[F_KAPPA]
-    nmov = ist[I_NMOVING]
+    dti = t - tloc[i]
+    for k in range(DIM):
+        x = pos[i, k] + vel[i, k] * dti
+        work[k] = x                               # x_i
+        iwork[k] = np.int64(np.floor(x))          # its grid square
+        work[DIM + k] = vel[i, k]                 # running sum of velocities
+    count = 0
+    for o in range(offsets5.shape[0]):
+        c = neighbour_cell(cellc, i, offsets5, o, nc)
+        if c < 0:
+            continue
+        j = cell_head[c]
+        while j >= 0:
+            if j != i:
+                dtj = t - tloc[j]
+                inside = True
+                for k in range(DIM):
+                    d = pos[j, k] + vel[j, k] * dtj - work[k]
+                    if not WALLS:
+                        if d > half:
+                            d -= box
+                        elif d < -half:
+                            d += box
+                    gj = np.int64(np.floor(work[k] + d))
+                    if gj < iwork[k] - 1 or gj > iwork[k] + 1:
+                        inside = False
+                        break
+                if inside:
+                    count += 1
+                    for k in range(DIM):
+                        work[DIM + k] += vel[j, k]
+            j = nxt[j]
+    if count < 8:
+        return False
+    vn = 0.0
+    for k in range(DIM):
+        work[DIM + k] /= count + 1
+        vn += work[DIM + k] * work[DIM + k]
+    vn = np.sqrt(vn)
+    if vn == 0.0:
+        return False
+    lon = 0.0
+    for k in range(DIM):
+        lon += (vel[i, k] - work[DIM + k]) * work[DIM + k]
+    return lon / vn > fs[F_KAPPA] * vn
+
+
+@njit(**KERNEL)
+def hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id, cell_head, nxt, prv, heap, hkey,
+               hpos, flags, removed_ids, removed_time, i, fs, ist):
+    t = fs[F_T]
+    advance(pos, vel, tloc, i, t)
+    cell_unlink(i, cell_id[i], cell_head, nxt, prv)
+    heap_remove(heap, hkey, hpos, i, ist)
+    flags[i] |= FL_REMOVED
+    ncoll[i] += 1           # invalidates every candidate that names i
+    removed_ids[ist[I_NREMOVED]] = i
+    removed_time[ist[I_NREMOVED]] = t + fs[F_OFFSET]
+    ist[I_NREMOVED] += 1
+
+
+@njit(**KERNEL)
+def hopping_test(pos, vel, tloc, ncoll, ev_time, cellc, cell_id, cell_head, nxt, prv,
+                 heap, hkey, hpos, flags, moving_ids, removed_ids, removed_time, offsets5,
+                 fs, ist, work, iwork):
+    """The paper's schedule: test every moving particle at one instant (every K
+    collisions in the system), then remove those that hop. Scratch iwork[>= N + DIM]."""
     ist[I_NHOPTESTS] += 1
     nd = 0
-    for m in range(nmov):
+    for m in range(ist[I_NMOVING]):
         i = moving_ids[m]
         if flags[i] & FL_REMOVED:
             continue
-        dti = t - tloc[i]
-        for k in range(DIM):
-            x = pos[i, k] + vel[i, k] * dti
-            work[k] = x                               # x_i
-            iwork[k] = np.int64(np.floor(x))          # its grid square
-            work[DIM + k] = vel[i, k]                 # running sum of velocities
-        count = 0
-        for o in range(offsets5.shape[0]):
-            c = neighbour_cell(cellc, i, offsets5, o, nc)
-            if c < 0:
-                continue
-            j = cell_head[c]
-            while j >= 0:
-                if j != i:
-                    dtj = t - tloc[j]
-                    inside = True
-                    for k in range(DIM):
-                        d = pos[j, k] + vel[j, k] * dtj - work[k]
-                        if not WALLS:
-                            if d > half:
-                                d -= box
-                            elif d < -half:
-                                d += box
-                        gj = np.int64(np.floor(work[k] + d))
-                        if gj < iwork[k] - 1 or gj > iwork[k] + 1:
-                            inside = False
-                            break
-                    if inside:
-                        count += 1
-                        for k in range(DIM):
-                            work[DIM + k] += vel[j, k]
-                j = nxt[j]
-        if count < 8:
-            continue
-        vn = 0.0
-        for k in range(DIM):
-            work[DIM + k] /= count + 1
-            vn += work[DIM + k] * work[DIM + k]
-        vn = np.sqrt(vn)
-        if vn == 0.0:
-            continue
-        lon = 0.0
-        for k in range(DIM):
-            lon += (vel[i, k] - work[DIM + k]) * work[DIM + k]
-        lon /= vn
-        if lon > kappa * vn:
+        if hop_decide(pos, vel, tloc, cellc, cell_head, nxt, offsets5, i, fs, ist, work,
+                      iwork):
             iwork[DIM + nd] = i
             nd += 1
     for q in range(nd):
-        i = iwork[DIM + q]
-        advance(pos, vel, tloc, i, t)
-        cell_unlink(i, cell_id[i], cell_head, nxt, prv)
-        heap_remove(heap, hkey, hpos, i, ist)
-        flags[i] |= FL_REMOVED
-        ncoll[i] += 1           # invalidates every candidate that names i
-        removed_ids[ist[I_NREMOVED]] = i
-        removed_time[ist[I_NREMOVED]] = t + fs[F_OFFSET]
-        ist[I_NREMOVED] += 1
+        hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id, cell_head, nxt, prv, heap,
+                   hkey, hpos, flags, removed_ids, removed_time, iwork[DIM + q], fs, ist)
 
 
 @njit(**KERNEL)
@@ -595,11 +608,23 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
                          offsets, j, t, nc, box)
             heap_fix(heap, hkey, hpos, ev_time, j, ist)
             if HOPPING:
-                if ist[I_NCOLL] % hopk == 0:
-                    hopping_test(pos, vel, tloc, ncoll, cross_time, ev_time, cellc,
-                                 cell_id, cell_head, nxt, prv, heap, hkey, hpos, flags,
-                                 moving_ids, removed_ids, removed_time, offsets5, fs,
-                                 ist, work, iwork)
+                if ist[I_HOPSCOPE] == 0:
+                    if ist[I_NCOLL] % hopk == 0:
+                        hopping_test(pos, vel, tloc, ncoll, ev_time, cellc, cell_id,
+                                     cell_head, nxt, prv, heap, hkey, hpos, flags,
+                                     moving_ids, removed_ids, removed_time, offsets5, fs,
+                                     ist, work, iwork)
+                else:
+                    # per-particle schedule: test a particle after every K-th of its
+                    # own collisions (cost O(1) per collision, not O(N_moving))
+                    for p in (i, j):
+                        if ncoll[p] % hopk == 0 and not (flags[p] & FL_REMOVED):
+                            ist[I_NHOPTESTS] += 1
+                            if hop_decide(pos, vel, tloc, cellc, cell_head, nxt,
+                                          offsets5, p, fs, ist, work, iwork):
+                                hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id,
+                                           cell_head, nxt, prv, heap, hkey, hpos, flags,
+                                           removed_ids, removed_time, p, fs, ist)
             continue
         # cell crossing or wall reflection
         code = cross_code[i]

@@ -36,6 +36,9 @@ class EffectSettings:
     types: np.ndarray | None = None      # 0 = E (elastic), 1 = I (inelastic) per particle
     hopping_kappa: float | None = None   # hopping threshold kappa; None: no hopping
     hopping_every: int = 100             # hopping test every this many collisions
+    hopping_scope: str = "system"        # "system": all moving particles every K
+                                         # collisions (paper); "particle": a particle
+                                         # after every K-th of its own collisions
     chi: float | None = None             # power-law restitution exponent; None: step law
 
 
@@ -148,6 +151,11 @@ class Engine:
         if hopping and every < 1:
             raise ValueError(f"hopping_every must be >= 1, got {every}")
         ist[k.I_HOPK] = max(every, 1)
+        scopes = {"system": 0, "particle": 1}
+        if effects.hopping_scope not in scopes:
+            raise ValueError(f"hopping_scope must be one of {sorted(scopes)}, got "
+                             f"{effects.hopping_scope!r}")
+        ist[k.I_HOPSCOPE] = scopes[effects.hopping_scope]
         ist[k.I_COLLAPSE_COUNT] = int(collapse_count)
         s["fs"] = fs
         s["ist"] = ist

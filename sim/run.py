@@ -117,6 +117,7 @@ def build_system(scene: Scene, seed: int) -> System:
         types=types,
         hopping_kappa=scene.effects["hopping"]["kappa"] if "hopping" in scene.effects else None,
         hopping_every=int(scene.effects.get("hopping", {}).get("every", 100)),
+        hopping_scope=scene.effects.get("hopping", {}).get("scope", "system"),
         chi=scene.effects["restitution_law"]["chi"] if "restitution_law" in scene.effects else None,
     )
     eng = Engine(pos, vel, box, restitution=scene.restitution, delta=scene.delta,

@@ -25,7 +25,7 @@ from .observables import OBSERVABLES
 EFFECTS = {
     # name: {parameter: default}
     "ambient": {"lam": 0.0, "relax_time": 20.0},
-    "hopping": {"kappa": 0.2, "every": 100},
+    "hopping": {"kappa": 0.2, "every": 100, "scope": "system"},
     "restitution_law": {"chi": 0.2},
 }
 
@@ -37,7 +37,9 @@ class Scene:
     effects : mapping effect name -> mapping of its parameters; the known effects and
         their defaults are in ``sim.scene.EFFECTS``; unknown names or keys are errors.
         ambient: lam = Lambda (<v^2> = lam^2 v0^2), relax_time in thermal collision
-        times t_c / lam; hopping: kappa, every (collisions between tests);
+        times t_c / lam; hopping: kappa, every (collisions between tests), scope
+        ("system": every moving particle every `every` collisions, as in the paper;
+        "particle": each particle after every `every`-th of its own collisions);
         restitution_law: chi (1 - r(u) = (1 - r) min(1, (u / delta)^chi)).
     """
 
@@ -126,6 +128,9 @@ class Scene:
                 raise ValueError("the hopping effect is defined for dim = 2")
             if not (h["kappa"] >= 0 and int(h["every"]) >= 1):
                 raise ValueError("hopping needs kappa >= 0 and every >= 1")
+            if h["scope"] not in ("system", "particle"):
+                raise ValueError(f"hopping.scope must be 'system' or 'particle', got "
+                                 f"{h['scope']!r}")
         if "restitution_law" in self.effects:
             if not self.effects["restitution_law"]["chi"] > 0:
                 raise ValueError("restitution_law.chi must be positive")

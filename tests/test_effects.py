@@ -218,11 +218,12 @@ HOP = dict(name="hop", box=100.0, phi=0.4, t_end=1500.0, n_samples=30, seeds=(1,
            observables=("radius", "moving", "removed"))
 
 
-def test_hopping_removes_and_slows_the_late_growth():
+@pytest.mark.parametrize("scope,every", [("system", 100), ("particle", 1)])
+def test_hopping_removes_and_slows_the_late_growth(scope, every):
     """kappa = 0.2: particles are removed and the late exponent falls below the plain
-    scene's (measured numbers in docs/effects.md)."""
+    scene's (measured numbers in docs/effects.md), with either test schedule."""
     plain = Scene(**HOP)
-    hop = plain.replace(effects={"hopping": {"kappa": 0.2, "every": 100}})
+    hop = plain.replace(effects={"hopping": {"kappa": 0.2, "every": every, "scope": scope}})
     rp, rh = run_scene(plain), run_scene(hop)
     assert rp.series["removed"][-1] == 0
     assert rh.series["removed"][-1] > 50

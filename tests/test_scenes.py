@@ -22,7 +22,7 @@ def test_scene_toml_round_trip(tmp_path):
     assert s2 == s
     s2.save(tmp_path / "s2.toml")
     assert Scene.load(tmp_path / "s2.toml") == s
-    assert s2.effects["hopping"] == {"kappa": 0.1, "every": 100}
+    assert s2.effects["hopping"] == {"kappa": 0.1, "every": 100, "scope": "system"}
 
 
 def test_bundled_scenes_load():
