@@ -132,3 +132,22 @@ def test_dense_rim_never_overlaps():
         worst = min(worst, closest_pair(eng.positions(), scene.box)[2])
     assert eng.counter("delta_rule") > 1000          # the rim really formed
     assert worst > 1.0 - 1e-10, worst
+
+
+def test_N_times_R_tends_to_an_r_independent_constant():
+    """Paper Fig. 4 inset: N R -> a constant independent of r < 1 at late times.
+    Measured (L = 400, seeds 1-2): N R = 650, 578 (r = 0.1) and 564, 600 (r = 0.5) at
+    t = 1.4e4, 4e4 t_c, while at t = 200 they differ by a factor 5. Most of these late
+    collisions (75-82 %) fall under the delta rule."""
+    nr = {}
+    for r in (0.1, 0.5):
+        s = Scene(name="nr", box=400.0, restitution=r, t_end=4e4, n_samples=31,
+                  seeds=(1, 2), observables=("radius", "moving", "collisions"))
+        ens = run_ensemble(s, max_workers=2)
+        assert ens.mean("radius")[-1] < s.box / 2.5
+        nr[r] = ens.mean("N_times_R")
+    t = ens.t
+    early = np.argmin(np.abs(t - 200.0))
+    assert nr[0.1][early] / nr[0.5][early] > 3
+    assert abs(nr[0.1][-1] / nr[0.5][-1] - 1) < 0.15, (nr[0.1][-1], nr[0.5][-1])
+    assert abs(nr[0.1][-1] / nr[0.1][-4] - 1) < 0.2
