@@ -74,13 +74,14 @@ def build_system(scene: Scene, seed: int) -> System:
         mid = len(pos) // 2
         centre = pos[mid].copy()
         vel[mid] = scene.v0
-        if scene.impulse == "pair":
+        kicked = [mid]
+        if scene.impulse == "pair":          # two neighbouring rods moving apart
             vel[mid - 1] = -scene.v0
-        n_imp = 0
-        order = np.arange(len(pos))
-        order = np.r_[mid, np.delete(order, mid)]
+            kicked = [mid - 1, mid]
+            centre = 0.5 * (pos[mid - 1] + pos[mid])
+        n_imp = len(kicked)
+        order = np.r_[kicked, np.delete(np.arange(len(pos)), kicked)]
         pos, vel = pos[order], vel[order]
-        n_imp = 1
     else:
         kind = "single" if (d == 1 and scene.impulse == "isotropic") else scene.impulse
         points = [np.asarray(p) * box for p in scene.impulse_points] or [centre]

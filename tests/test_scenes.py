@@ -235,3 +235,15 @@ def test_ctrl_c_leaves_a_valid_partial_file(tmp_path):
     assert 0 < len(arrays["t"]) < 60 and arrays["radius_mean"].shape == arrays["t"].shape
     with np.load(tmp_path / "ck.npz") as ck:       # and the checkpoint can resume
         assert int(ck["next_sample"]) == len(arrays["t"])
+
+
+def test_one_dimensional_pair_impulse_is_symmetric():
+    s = Scene(name="1dpair", dim=1, box=401.0, lattice_spacing=2.0, impulse="pair",
+              restitution=0.1, delta=1e-4, t_end=300.0, n_samples=8, seeds=(0,),
+              observables=("radius", "moving", "radial_momentum"))
+    sysm = build_system(s, 0)
+    v = sysm.engine.velocities
+    assert sorted(v[:2]) == [-1.0, 1.0] and np.all(v[2:] == 0)
+    res = run_scene(s)
+    # the two fronts are mirror images: the momentum along +-x of each side adds up
+    assert res.series["radial_momentum"][-1] == pytest.approx(2.0, rel=1e-6)
