@@ -57,6 +57,7 @@ FIGURES = {
         Variant("Lambda = 0.05", {"effects": {"ambient": {"lam": 0.05}}}),
         Variant("Lambda = 0.1", {"effects": {"ambient": {"lam": 0.1}}}),
     ]),
+    8: ("ambient_snapshots", "ambient snapshots, Lambda = 1/800", [Variant("Lambda = 1/800")]),
     7: ("hopping", "hopping kappa = 0.2", [
         Variant("no hopping, v0 = 1", {"effects": {}}),
         Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}),
@@ -76,15 +77,10 @@ def paper_scene(scene: Scene) -> Scene:
     delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds (effects kept; variants applied after)."""
     ch = dict(PAPER)
     if scene.snapshot_times:
-        if "ambient" in scene.effects:
-            ch["n_samples"] = 31
-            ch["snapshot_times"] = ()
-        else:
-            ch["snapshot_times"] = (1e3, 1e4, 1e5, 1e6)
-    s = scene.replace(**ch)
-    if "ambient" in s.effects:   # I-cloud radius from a snapshot at every sample time
-        s = s.replace(snapshot_times=tuple(np.geomspace(s.t_first, s.t_end, s.n_samples)))
-    return s
+        ch["snapshot_times"] = (1e3, 1e4, 1e5, 1e6)
+    if "ambient" in scene.effects:
+        ch["n_samples"] = 31
+    return scene.replace(**ch)
 
 
 def tiny_scene(scene: Scene) -> Scene:
@@ -117,8 +113,6 @@ def scene_for(n: int, variant: Variant, scale: str) -> Scene:
                 eff[k] = {**eff.get(k, {}), **v}
         ch["effects"] = eff
     s = base.replace(**ch)
-    if "ambient" in s.effects:
-        s = s.replace(snapshot_times=tuple(np.geomspace(s.t_first, s.t_end, s.n_samples)))
     return s.replace(name=f"{base.name}_{_slug(variant.label)}")
 
 
@@ -342,19 +336,6 @@ def figure_5(scale, figdir, data_dir, quiet=True):
     return nums
 
 
-def _cloud_radius(run, box):
-    """Mean distance of type-I particles (type == 1) from the impulse point at each
-    snapshot, minimum image; returns (t, R_I)."""
-    c = np.full(2, box / 2)
-    ts, rs = [], []
-    for t, x, mv, ty in run.snapshots:
-        d = x[ty == 1].astype(float) - c
-        d -= box * np.round(d / box)
-        rs.append(np.sqrt((d ** 2).sum(1)).mean() if len(d) else np.nan)
-        ts.append(t)
-    return np.array(ts), np.array(rs)
-
-
 def figure_6(scale, figdir, data_dir):
     import fitting
     from . import figures
@@ -364,9 +345,8 @@ def figure_6(scale, figdir, data_dir):
         sc = scene_for(6, v, scale)
         ens = _run(sc)
         lam = sc.effects["ambient"]["lam"]
-        rows = [_cloud_radius(r, sc.box) for r in ens.runs]
-        t = rows[0][0]
-        R = np.nanmean(np.vstack([r[1] for r in rows]), axis=0)
+        t = ens.t
+        R = ens.mean("radius_I")
         hit = np.flatnonzero(R > PERIODIC_FRACTION * sc.box)
         if hit.size:
             tp = min(tp, t[hit[0]])
@@ -408,9 +388,39 @@ def figure_6(scale, figdir, data_dir):
     nums["same spread at common t (no rescaling), for comparison"] = _fmt(spread_t)
     fig = figures.fig_ambient(curves, coll, tp)
     figures.save(fig, figdir / "fig6_ambient")
-    _write_csv(figdir / "fig6_ambient.csv", cols, "I-cloud radius (type==1 snapshots)")
+    _write_csv(figdir / "fig6_ambient.csv", cols, "I-cloud radius (observable radius_I)")
     nums["periodic"] = _periodic_text(tp)
     return nums
+
+
+def figure_8(scale, figdir, data_dir):
+    """Paper Fig. snapshots: I (red) and E (green) particles at Lambda = 1/800; the rim
+    grows, then blurs once its speed falls to the thermal speed Lambda v0."""
+    from . import figures
+    from .run import write_result
+    sc = scene_for(8, FIGURES[8][2][0], scale)
+    ens = _run(sc)
+    write_result(ens, data_dir / "fig_8")
+    run0 = ens.runs[0]
+    box = sc.box
+    lam = sc.effects["ambient"]["lam"]
+    ri = dict(zip(run0.t, run0.series["radius_I"]))
+    snaps = [(t, x, ty == 1) for (t, x, mv, ty) in run0.snapshots]
+    ratio = [ri.get(t, np.nan) / box for (t, _, _) in snaps]
+    fig = figures.fig_snapshots(snaps, box, ratio)
+    figures.save(fig, figdir / "fig8_ambient_snapshots")
+    rows = {"t": [], "x": [], "y": [], "type_I": []}
+    for t, x, isI in snaps:
+        rows["t"].append(np.full(len(x), t)); rows["x"].append(x[:, 0])
+        rows["y"].append(x[:, 1]); rows["type_I"].append(isI.astype(float))
+    _write_csv(figdir / "fig8_ambient_snapshots.csv",
+               {k: np.concatenate(v) for k, v in rows.items()},
+               f"snapshots of seed {sc.seeds[0]}, box {box}, Lambda {lam:g}; type_I 1 = red")
+    t_x = lam ** -1.5
+    return {"Lambda": f"{lam:g} (crossover expected near t ~ Lambda^-3/2 = {t_x:.3g} t_c)",
+            "snapshot times": ", ".join(f"{t:g}" for t, _, _ in snaps),
+            "I particles": ", ".join(str(int(i.sum())) for _, _, i in snaps),
+            "R_I/box at snapshots": ", ".join(f"{q:.2f}" for q in ratio)}
 
 
 def figure_7(scale, figdir, data_dir):
@@ -439,7 +449,7 @@ def figure_7(scale, figdir, data_dir):
 
 
 _FUNCS = {1: figure_1, 2: figure_2, 3: figure_3, 4: figure_4, 5: figure_5, 6: figure_6,
-          7: figure_7}
+          7: figure_7, 8: figure_8}
 
 CLAIMS = {
     1: "moving particles cluster at the rim of an empty disk (r = 0.10)",
@@ -450,6 +460,8 @@ CLAIMS = {
     5: "experiment (here SYNTHETIC stand-ins): t^(1/3) regimes, late t^0.18 for 16 mm",
     6: "ambient Lambda: crossover at t ~ Lambda^(-3/2); collapse R = t^(1/3) f(t Lambda^1.5)",
     7: "hopping kappa = 0.2: late crossover to R ~ t^0.18 for several v0",
+    8: "Lambda = 1/800: the sharp rim of I particles grows, then blurs as its speed falls "
+       "to the thermal speed, until the empty region vanishes",
 }
 
 

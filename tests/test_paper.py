@@ -52,3 +52,10 @@ def test_cli_registers_paper():
     assert args.figure == [3, 5] and args.scale == "quick" and args.quiet
     with pytest.raises(SystemExit):
         p.parse_args(["paper", "--figure", "9"])
+
+
+def test_every_figure_has_a_scene_a_function_and_a_claim():
+    for n, (name, title, variants) in paper.FIGURES.items():
+        assert n in paper._FUNCS and n in paper.CLAIMS, n
+        if n != 5:                                   # figure 5 runs no simulation
+            paper.quick_scene(n)
