@@ -534,7 +534,7 @@ def main_job(out="results/demo", quiet=False) -> int:
     BCK-vs-power comparison on the bundled SYNTHETIC datasets, figure 5)."""
     t0 = time.perf_counter()
     if not quiet:
-        print("[paper] quick-scale figures 1-7 (small boxes, short times; see report)",
+        print(f"[paper] quick-scale figures 1-{max(FIGURES)} (small boxes, short times; see report)",
               flush=True)
     res = run_figures(None, "quick", out, quiet)
     failed = [n for n, r in res.items() if isinstance(r, str)]
