@@ -114,11 +114,8 @@ def test_cli_bundled_quiet(tmp_path, capsys):
 
 
 def test_shock_dispatcher_knows_fit():
-    shock_cli = pytest.importorskip("shock_cli")
-    try:
-        parser = shock_cli.build_parser()
-    except Exception as exc:  # another package's CLI may be mid-construction
-        pytest.skip(f"dispatcher not buildable right now: {exc}")
+    import shock_cli
+    parser = shock_cli.build_parser()
     args = parser.parse_args(["fit", "--bundled", "-q"])
     assert args.func is fcli.run_fit
 

@@ -106,8 +106,7 @@ def test_bck_matches_direct_quadrature(d, y):
     mpmath.mp.dps = 30
     tau = mpmath.quad(lambda x: x ** (mpmath.mpf(d) / 2) * mpmath.e ** x, [0, y])
     R0, t0 = 2.5, 3.0
-    if tau > 1e300:
-        pytest.skip("tau beyond float range")
+    assert tau < 1e300      # the grid stays inside the float64 range
     got = fitting.bck(float(tau) * t0, R0, t0, d=d)
     assert got == pytest.approx(R0 * y, rel=1e-5)
 
