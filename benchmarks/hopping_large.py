@@ -1,6 +1,7 @@
 """Hopping at the paper's size: local exponent of R(t) against t for several v0.
 
-    python benchmarks/hopping_large.py [--v0 1 10 100] [--seed 1] [--out FILE]
+    python benchmarks/hopping_large.py [--v0 1 10 100] [--seed 1] [--box 1000]
+                                       [--t-end 1e6] [--out FILE]
 
 Scene: L = 1000, phi = 0.2, r = 0.1, delta = 1e-4 (absolute, so v0 enters through
 delta/v0), kappa = 0.2, hopping tested for a particle after each of its own collisions
@@ -23,12 +24,13 @@ def main(argv=None):
     ap.add_argument("--v0", type=float, nargs="+", default=[1.0, 10.0, 100.0])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--t-end", type=float, default=1e6)
+    ap.add_argument("--box", type=float, default=1000.0)
     ap.add_argument("--out")
     args = ap.parse_args(argv)
     cols = {}
     t = None
     for v0 in args.v0:
-        s = Scene(name="hop-large", box=1000.0, v0=v0, t_end=args.t_end, n_samples=25,
+        s = Scene(name="hop-large", box=args.box, v0=v0, t_end=args.t_end, n_samples=25,
                   seeds=(args.seed,), observables=("radius", "moving", "removed"),
                   effects={"hopping": {"kappa": 0.2, "every": 1, "scope": "particle"}})
         t0 = time.perf_counter()
