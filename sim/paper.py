@@ -121,9 +121,12 @@ def _slug(s):
 
 
 # ---- helpers -----------------------------------------------------------------------
+_EXECUTOR = None      # set by run_figures: a concurrent.futures-style executor or None
+
+
 def _run(scene, workers=2):
     from .run import run_ensemble
-    return run_ensemble(scene, max_workers=workers)
+    return run_ensemble(scene, executor=_EXECUTOR, max_workers=workers)
 
 
 def t_periodic(ens) -> float:
@@ -466,9 +469,20 @@ CLAIMS = {
 
 
 def run_figures(figures=None, scale="quick", out="results/paper", quiet=False,
-                stream=None) -> dict:
+                stream=None, executor=None) -> dict:
     """Make the figures (numbers in `figures`, default all) at `scale` into OUT/figures,
-    write OUT/report.md; returns {n: numbers dict or error string}."""
+    write OUT/report.md; returns {n: numbers dict or error string}. `executor` (any
+    concurrent.futures-style executor, e.g. a Dask client's) runs the realisations;
+    default: local processes."""
+    global _EXECUTOR
+    _EXECUTOR = executor
+    try:
+        return _run_figures(figures, scale, out, quiet, stream)
+    finally:
+        _EXECUTOR = None
+
+
+def _run_figures(figures, scale, out, quiet, stream):
     if scale not in SCALES:
         raise ValueError(f"scale must be one of {SCALES}, got {scale!r}")
     stream = stream or sys.stdout
@@ -557,11 +571,16 @@ def register(sub) -> None:
                    choices=sorted(FIGURES), help="figure number(s); default all")
     p.add_argument("-o", "--out", default="results/paper", help="output folder")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    p.add_argument("--executor", default=None,
+                   help="local (default) or dask://HOST:PORT (needs the dask extra)")
     p.set_defaults(func=_paper)
 
 
 def _paper(args) -> int:
-    res = run_figures(args.figure, args.scale, args.out, args.quiet)
+    from .cli import make_executor
+    ex = make_executor(args.executor, None)
+    res = run_figures(args.figure, args.scale, args.out, args.quiet,
+                      executor=None if ex == "serial" else ex)
     if not args.quiet:
         print(f"[paper] report: {Path(args.out) / 'report.md'}")
     return 1 if any(isinstance(r, str) for r in res.values()) else 0

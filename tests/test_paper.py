@@ -59,3 +59,12 @@ def test_every_figure_has_a_scene_a_function_and_a_claim():
         assert n in paper._FUNCS and n in paper.CLAIMS, n
         if n != 5:                                   # figure 5 runs no simulation
             paper.quick_scene(n)
+
+
+def test_figures_on_another_executor_give_the_same_numbers(tmp_path):
+    from concurrent.futures import ThreadPoolExecutor
+    a = paper.run_figures([3], scale="tiny", out=tmp_path / "a", quiet=True)
+    with ThreadPoolExecutor(2) as ex:
+        b = paper.run_figures([3], scale="tiny", out=tmp_path / "b", quiet=True, executor=ex)
+    assert a == b
+    assert paper._EXECUTOR is None      # the executor is used for that call only
