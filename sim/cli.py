@@ -36,6 +36,14 @@ def register(sub) -> None:
     w.add_argument("-q", "--quiet", action="store_true")
     w.set_defaults(func=_sweep)
 
+    x = sub.add_parser("export", help="write an ensemble observable as a curve for `shock fit`",
+                       description="CSV (t, R, sigma_R = standard error) plus a JSON "
+                       "sidecar naming the scene; t in t_c, R in diameters.")
+    x.add_argument("result", help="ensemble file written by shock simulate / shock paper")
+    x.add_argument("-o", "--out", required=True, help="CSV path")
+    x.add_argument("--observable", default="radius")
+    x.set_defaults(func=_export)
+
 
 def make_executor(spec: str | None, workers: int | None):
     """A concurrent.futures-style executor from a CLI spec (None: local processes)."""
@@ -51,6 +59,19 @@ def make_executor(spec: str | None, workers: int | None):
                              "dask[distributed]: pip install 'granular-shock[dask]'") from exc
         return Client(spec[len("dask://"):]).get_executor()
     raise SystemExit(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
+
+
+def _export(args) -> int:
+    from .run import export_curve
+
+    try:
+        path = export_curve(args.result, args.out, args.observable,
+                            command="shock export " + " ".join(sys.argv[2:]))
+    except (ValueError, OSError, KeyError) as exc:
+        print(f"shock export: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {path} (+ {path.with_suffix('.json').name})")
+    return 0
 
 
 def _sweep(args) -> int:

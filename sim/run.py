@@ -447,3 +447,44 @@ def read_result(path) -> tuple[dict, dict]:
         arrays = {k: f[k] for k in f.files if k != "meta_json"}
         meta = json.loads(str(f["meta_json"]))
     return arrays, meta
+
+
+def export_curve(result_path, out_csv, observable="radius", command=None) -> Path:
+    """Write one ensemble observable as a curve for `fitting`: CSV (t, R, sigma_R =
+    standard error over the realisations) and a JSON sidecar naming the scene that made
+    it, its seeds, the package version and the units (t in t_c, R in diameters)."""
+    arrays, meta = read_result(result_path)
+    key = f"{observable}_mean"
+    if key not in arrays:
+        names = sorted(k[:-5] for k in arrays if k.endswith("_mean"))
+        raise ValueError(f"{result_path} has no observable {observable!r}; it has {names}")
+    t = arrays["t"]
+    R = arrays[key]
+    se = arrays.get(f"{observable}_stderr")
+    keep = np.isfinite(R) & (R > 0)
+    out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    scene = meta["scene"]
+    has_se = se is not None and bool(np.all(np.isfinite(se[keep]) & (se[keep] > 0)))
+    lines = [f"# simulated: {observable} of scene {scene['name']!r} ({meta.get('n_runs', 1)} "
+             "realisations); metadata in the .json sidecar",
+             "t,R,sigma_R" if has_se else "t,R"]
+    for i in np.flatnonzero(keep):
+        lines.append(f"{t[i]:.10g},{R[i]:.10g}" + (f",{se[i]:.6g}" if has_se else ""))
+    out_csv.write_text("\n".join(lines) + "\n")
+    side = {
+        "name": out_csv.stem, "synthetic": False, "simulated": True, "d": scene["dim"],
+        "title": f"simulated {observable}, scene {scene['name']} (L = {scene['box']}, "
+                 f"r = {scene['restitution']}, delta = {scene['delta']})",
+        "source": "granular-shock event-driven simulation",
+        "method": {"scene": scene, "scene_hash": meta["scene_hash"],
+                   "version": meta["version"], "command": command,
+                   "realisations": meta.get("n_runs", 1)},
+        "licence": "MIT (same as the project)",
+        "columns": {"t": "time", "R": f"ensemble mean of {observable}",
+                    "sigma_R": "standard error over the realisations"},
+        "units": {"t": "t_c = 1/(v0 n^(1/d))", "R": "particle diameters",
+                  "sigma_R": "particle diameters"},
+    }
+    out_csv.with_suffix(".json").write_text(json.dumps(side, indent=1) + "\n")
+    return out_csv

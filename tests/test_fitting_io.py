@@ -122,9 +122,10 @@ def test_shock_dispatcher_knows_fit():
 
 def test_compare_bundled_summaries(tmp_path):
     summ = fitting.compare_bundled(tmp_path, quiet=True)
-    assert len(summ) == 3
+    assert len(summ) == len(fitting.bundled_datasets()) >= 3
     for s in summ:
-        assert s["synthetic"] is True and "synthetic" in s["label"].lower()
+        # synthetic stand-ins say so in their name; simulator curves are not synthetic
+        assert s["synthetic"] == ("synthetic" in s["label"].lower())
         assert set(s["models"]) >= {"bck", "power13", "power", "crossover"}
         assert s["best"] in s["models"]
     big = [s for s in summ if "16mm" in s["label"]][0]

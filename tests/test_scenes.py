@@ -247,3 +247,18 @@ def test_one_dimensional_pair_impulse_is_symmetric():
     res = run_scene(s)
     # the two fronts are mirror images: the momentum along +-x of each side adds up
     assert res.series["radial_momentum"][-1] == pytest.approx(2.0, rel=1e-6)
+
+
+def test_export_curve_round_trips_through_fitting(tmp_path):
+    import fitting
+    from sim.run import export_curve
+    s = Scene(**{**QUICK, "seeds": (1, 2)})
+    ens = run_ensemble(s, max_workers=2)
+    p = write_result(ens, tmp_path / "e.npz")
+    csv = export_curve(p, tmp_path / "curve.csv")
+    curve = fitting.load_curve(csv)
+    np.testing.assert_allclose(curve.t, ens.t)
+    np.testing.assert_allclose(curve.R, ens.mean("radius"), rtol=1e-9)
+    np.testing.assert_allclose(curve.sigma, ens.stderr("radius"), rtol=1e-5)
+    with pytest.raises(ValueError, match="no observable 'colour'"):
+        export_curve(p, tmp_path / "x.csv", observable="colour")
