@@ -31,6 +31,8 @@ VARIANTS = {
     "plain": {},
     "hopping kappa=1e9, every=100": {"hopping": {"kappa": 1e9, "every": 100}},
     "hopping kappa=1e9, every=10": {"hopping": {"kappa": 1e9, "every": 10}},
+    "hopping kappa=1e9, per particle, every=1": {"hopping": {"kappa": 1e9, "every": 1,
+                                                             "scope": "particle"}},
     "ambient lam=0": {"ambient": {"lam": 0.0}},
     "restitution_law chi=0.2": {"restitution_law": {"chi": 0.2}},
 }

@@ -399,7 +399,7 @@ def collide(pos, vel, flags, i, j, fs, ist, n):
         vel[i, k] -= eps * n[k]
         vel[j, k] += eps * n[k]
     if TYPES:
-        if ti + tj > 0:
+        if ti + tj == 1:            # an E hit by an I becomes I (write only on change)
             flags[i] |= FL_TYPE_I
             flags[j] |= FL_TYPE_I
     return un
