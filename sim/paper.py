@@ -34,6 +34,7 @@ class Variant:
     label: str
     changes: dict = field(default_factory=dict)        # every scale
     quick: dict = field(default_factory=dict)          # quick/tiny scale only
+    paper: dict = field(default_factory=dict)          # paper scale only
 
 
 # figure number -> (name, title, variants); figure 5 has no simulation
@@ -42,14 +43,14 @@ FIGURES = {
     2: ("radial_momentum", "radial momentum vs t", [
         Variant("delta = 1e-2", {"delta": 1e-2}),
         Variant("delta = 1e-4", {"delta": 1e-4}),
-        Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}),
-        Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}),
+        Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}, {"t_end": 1e5}),
+        Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}),
     ]),
     3: ("radius_bck", "R(t) vs BCK and t^(1/3)", [Variant("r = 0.1")]),
     4: ("collisions", "N(t) and N R", [
         Variant("r = 0.1", {"restitution": 0.1}),
         Variant("r = 0.5", {"restitution": 0.5}),
-        Variant("r = 1.0", {"restitution": 1.0}, {"t_end": 2000.0}),
+        Variant("r = 1.0", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}),
     ]),
     5: ("bundled", "SYNTHETIC experiment-like data", []),
     6: ("ambient", "ambient temperature", [
@@ -100,7 +101,10 @@ def scene_for(n: int, variant: Variant, scale: str) -> Scene:
     elif scale == "tiny":
         base = tiny_scene(base)
     ch = dict(variant.changes)
-    if scale != "paper":
+    if scale == "paper":
+        # elastic and tiny-delta runs are far dearer per t_c: shorter at paper scale
+        ch.update(variant.paper)
+    else:
         q = dict(variant.quick)
         if scale == "tiny" and "t_end" in q:
             q["t_end"] = min(q["t_end"], base.t_end)

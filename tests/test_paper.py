@@ -32,9 +32,10 @@ def test_paper_scale_mapping():
     assert (s.box, s.phi, s.restitution, s.delta, s.t_end, len(s.seeds)) == \
         (1000.0, 0.2, 0.1, 1e-4, 1e6, 8)
     assert paper.paper_scene(paper.quick_scene(1)).snapshot_times == (1e3, 1e4, 1e5, 1e6)
-    # variants apply on top of the paper scale; quick-only shortcuts do not
+    # variants apply on top of the paper scale; quick-only shortcuts do not, but the
+    # elastic blast (R ~ t^(1/2)) reaches 0.3 L by 1e4 t_c, so it stops there
     el = paper.scene_for(2, paper.FIGURES[2][2][3], "paper")
-    assert el.restitution == 1.0 and el.t_end == 1e6
+    assert el.restitution == 1.0 and el.t_end == 1e4 and el.box == 1000.0
     amb = paper.scene_for(6, paper.FIGURES[6][2][0], "paper")
     assert amb.effects["ambient"]["lam"] == 0.02 and amb.box == 1000.0
 
@@ -68,3 +69,11 @@ def test_figures_on_another_executor_give_the_same_numbers(tmp_path):
         b = paper.run_figures([3], scale="tiny", out=tmp_path / "b", quiet=True, executor=ex)
     assert a == b
     assert paper._EXECUTOR is None      # the executor is used for that call only
+
+
+def test_dear_variants_are_shorter_at_paper_scale():
+    elastic = [v for v in paper.FIGURES[4][2] if v.changes.get("restitution") == 1.0][0]
+    s = paper.scene_for(4, elastic, "paper")
+    assert s.box == 1000.0 and s.restitution == 1.0 and s.t_end == 1e4
+    q = paper.scene_for(4, elastic, "quick")
+    assert q.t_end == 2000.0 and q.box < 1000.0
