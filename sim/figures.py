@@ -121,24 +121,21 @@ def fig_radius_bck(t, R, err, bck_t, bck_R, t_fit_max, late, t_periodic):
 
 
 def fig_collisions(curves, t_periodic):
-    """curves: list of (label, t, N, NR)."""
-    fig, axes = new_figure(1, 1, figsize=(5, 4))
-    ax = axes[0, 0]
+    """curves: list of (label, t, N, NR). N(t) on top, N R below (the paper's inset,
+    drawn as a panel of its own so that it hides no data)."""
+    fig, axes = new_figure(2, 1, figsize=(5, 6))
+    ax, ax2 = axes[0, 0], axes[1, 0]
     for i, (label, t, n, nr) in enumerate(curves):
         ax.plot(t, n, "o-", ms=2.5, lw=1, color=_C[i], label=label)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("t / t_c")
-    ax.set_ylabel("N(t): collisions per particle per unit distance")
-    ax.legend(fontsize=7, frameon=False, loc="lower left")
-    shade_periodic(ax, t_periodic)
-    ins = ax.inset_axes([0.55, 0.55, 0.42, 0.4])
-    for i, (label, t, n, nr) in enumerate(curves):
-        ins.plot(t, nr, "-", lw=1, color=_C[i])
-    ins.set_xscale("log")
-    ins.set_yscale("log")
-    ins.set_title("N R", fontsize=7)
-    ins.tick_params(labelsize=6)
+        ax2.plot(t, nr, "o-", ms=2.5, lw=1, color=_C[i], label=label)
+    for a in (ax, ax2):
+        a.set_xscale("log")
+        a.set_yscale("log")
+        shade_periodic(a, t_periodic, label=a is ax2)
+    ax.set_ylabel("N(t): collisions per particle\nper unit distance")
+    ax.legend(fontsize=7, frameon=False, loc="best")
+    ax2.set_xlabel("t / t_c")
+    ax2.set_ylabel("N R (paper: inset)")
     return fig
 
 
