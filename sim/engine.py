@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -84,7 +84,13 @@ class Engine:
             raise ValueError(f"delta must be finite and >= 0, got {delta!r}")
         if not (cell_size >= 1.0) or not math.isfinite(cell_size):
             raise ValueError(f"cell_size must be >= 1 (one diameter), got {cell_size!r}")
+        if not (math.isfinite(rebase_interval) and rebase_interval >= 1.0):
+            raise ValueError(f"rebase_interval must be finite and >= 1, got {rebase_interval!r}")
+        if int(collapse_count) != collapse_count or collapse_count < 1:
+            raise ValueError(f"collapse_count must be a whole number >= 1, got {collapse_count!r}")
         effects = effects or EffectSettings()
+        if int(effects.hopping_every) != effects.hopping_every:
+            raise ValueError(f"hopping_every must be a whole number, got {effects.hopping_every!r}")
         n, dim = pos.shape
         law = 0 if effects.chi is None else 1
         if law == 1 and not (effects.chi > 0):
@@ -160,7 +166,8 @@ class Engine:
         s["fs"] = fs
         s["ist"] = ist
         self.s = s
-        self.work = np.zeros(4 * dim)                      # kernel scratch
+        self.collapsed = False
+        self.work = np.zeros(2 * dim)                      # kernel scratch
         self.iwork = np.zeros(n + dim, dtype=np.int64)
         self.time = 0.0
         k.setup(s["pos"], s["vel"], s["tloc"], s["ncoll"], s["coll_time"],
@@ -183,10 +190,16 @@ class Engine:
     def step(self, t_stop: float, max_events: int) -> int:
         """Process at most `max_events` events up to absolute time `t_stop`.
         Returns the kernel status code; raises InelasticCollapseError on collapse."""
+        if self.collapsed:
+            raise InelasticCollapseError("this engine stopped at an inelastic collapse; it "
+                                         "cannot be run further")
         if not (t_stop >= self.time):
             raise ValueError(f"t_stop must be >= the current time {self.time}, got {t_stop}")
+        if max_events < 1:
+            raise ValueError(f"max_events must be >= 1, got {max_events}")
         status = int(self.k.run(*self._run_args(), float(t_stop), int(max_events)))
         if status == self.k.ST_COLLAPSE:
+            self.collapsed = True
             ist = self.s["ist"]
             self.time = self.s["fs"][self.k.F_OFFSET] + self.s["fs"][self.k.F_T]
             raise InelasticCollapseError(
@@ -206,6 +219,8 @@ class Engine:
         t_stop = float(t_stop)
         if not math.isfinite(t_stop):
             raise ValueError(f"t_stop must be finite, got {t_stop}")
+        if chunk_events < 1:
+            raise ValueError(f"chunk_events must be >= 1, got {chunk_events}")
         while True:
             status = self.step(t_stop, chunk_events)
             if status != self.k.ST_BUDGET:

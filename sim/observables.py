@@ -10,7 +10,8 @@ radius_rms        sqrt(<|r|^2>) over the moving particles                (diamet
 radius_front      mean distance of the outer 10% of the moving particles (diameters)
 moving            number of moving particles
 radial_momentum   sum over moving particles of v . r_hat         (mass * velocity)
-energy            kinetic energy sum of v^2 / 2 over all particles (mass * velocity^2)
+energy            kinetic energy sum of v^2 / 2 over all particles still in the plane
+                  (mass * velocity^2)
 collisions        cumulative pair collisions
 delta_rule        cumulative collisions made elastic by the low-speed rule
 removed           cumulative particles removed by hopping
@@ -101,11 +102,13 @@ def measure(engine, t_engine, centre, box, names, periodic=True, centres=None) -
         if "count_I" in names:
             out["count_I"] = len(ids)
     if "energy" in names:
-        out["energy"] = float(0.5 * np.sum(engine.s["vel"] ** 2))
-    for n, c in (("moving", "moving"), ("collisions", "collisions"),
-                 ("delta_rule", "delta_rule"), ("removed", "removed")):
+        live = (engine.s["flags"] & engine.k.FL_REMOVED) == 0   # hopped particles left
+        out["energy"] = float(0.5 * np.sum(engine.s["vel"][live] ** 2))
+    if "moving" in names:
+        out["moving"] = engine.counter("moving") - engine.counter("removed")
+    for n in ("collisions", "delta_rule", "removed"):
         if n in names:
-            out[n] = engine.counter(c)
+            out[n] = engine.counter(n)
     return out
 
 

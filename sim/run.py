@@ -18,7 +18,7 @@ import os
 import sys
 import time
 import warnings
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import CancelledError, Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -114,6 +114,7 @@ def build_system(scene: Scene, seed: int) -> System:
                 scene, pos, vel, n_imp, lam, amb["relax_time"] * t_c / lam, rng, walls)
             info["ambient_removed_overlapping"] = removed
             n = len(pos)
+            t_c = 1.0 / (scene.v0 * (n / box ** d) ** (1.0 / d))
     effects = EffectSettings(
         types=types,
         hopping_kappa=scene.effects["hopping"]["kappa"] if "hopping" in scene.effects else None,
@@ -316,7 +317,7 @@ def _write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots):
     d["seed"] = np.array(seed)
     d["next_sample"] = np.array(next_sample)
     for k, v in series.items():
-        d[f"series_{k}"] = np.asarray(v, dtype=float)
+        d[f"series_{k}"] = np.asarray(v)
     d["n_snapshots"] = np.array(len(snapshots))
     for i, (ts, x, m, y) in enumerate(snapshots):
         d[f"snap{i}_t"], d[f"snap{i}_x"], d[f"snap{i}_m"], d[f"snap{i}_y"] = ts, x, m, y
@@ -340,11 +341,22 @@ class EnsembleResult:
 
     @property
     def t(self):
-        return self.runs[0].t
+        return self.runs[0].t[: self.n_samples]
+
+    def __post_init__(self):
+        if not self.runs:
+            raise ValueError("an ensemble needs at least one run")
+
+    @property
+    def n_samples(self) -> int:
+        """Samples common to every run (an interrupted run may have fewer)."""
+        return min(len(r.t) for r in self.runs)
 
     def stack(self, name) -> np.ndarray:
-        """(n_runs, n_samples, ...) array of one observable (derived ones included)."""
-        return np.stack([np.asarray(r.arrays()[name], dtype=float) for r in self.runs])
+        """(n_runs, n_samples, ...) array of one observable (derived ones included),
+        cut to the samples every run has."""
+        m = self.n_samples
+        return np.stack([np.asarray(r.arrays()[name], dtype=float)[:m] for r in self.runs])
 
     def mean(self, name):
         """Mean over the runs, ignoring NaN (e.g. the first sample of a derived rate)."""
@@ -378,8 +390,8 @@ class EnsembleResult:
     def meta(self) -> dict:
         return {"scene": self.scene.to_dict(), "scene_hash": self.scene.hash(),
                 "version": VERSION, "units": UNITS, "n_runs": len(self.runs),
-                "status": "complete" if all(r.meta["status"] == "complete" for r in self.runs)
-                else "interrupted",
+                "status": "complete" if (len(self.runs) == len(self.scene.seeds) and all(
+                    r.meta["status"] == "complete" for r in self.runs)) else "interrupted",
                 "runs": [r.meta for r in self.runs]}
 
 
@@ -389,7 +401,7 @@ def run_ensemble(scene: Scene, executor: Executor | None = None,
     executor; default: local processes, one per core). Results are identical for the
     same seeds whatever the executor. After Ctrl-C the runs come back partial (status
     "interrupted") rather than lost."""
-    if len(scene.seeds) == 1 or max_workers == 1 and executor is None:
+    if executor is None and (len(scene.seeds) == 1 or max_workers == 1):
         runs = []
         try:
             for s in scene.seeds:
@@ -411,17 +423,19 @@ def run_ensemble(scene: Scene, executor: Executor | None = None,
                 try:
                     runs.append(f.result())
                     break
+                except CancelledError:
+                    break                       # cancelled after a Ctrl-C: not run
                 except KeyboardInterrupt:
-                    # the workers got the signal too and return what they have
-                    for g in futures:
-                        g.cancel()
+                    for g in futures:           # the workers got the signal too and
+                        g.cancel()              # return what they have
+                    if f.done():                # the worker itself was interrupted
+                        break                   # outside run_scene: nothing to keep
                     continue
-    except Exception:
-        if not runs:
-            raise
     finally:
         if own:
             executor.shutdown(cancel_futures=True)
+    if not runs:
+        raise KeyboardInterrupt("ensemble interrupted before any run finished")
     return EnsembleResult(scene, runs)
 
 

@@ -126,8 +126,9 @@ class Scene:
             h = self.effects["hopping"]
             if self.dim != 2:
                 raise ValueError("the hopping effect is defined for dim = 2")
-            if not (h["kappa"] >= 0 and int(h["every"]) >= 1):
-                raise ValueError("hopping needs kappa >= 0 and every >= 1")
+            if not (h["kappa"] >= 0 and int(h["every"]) == h["every"] and h["every"] >= 1):
+                raise ValueError(f"hopping needs kappa >= 0 and a whole number every >= 1, "
+                                 f"got kappa={h['kappa']!r}, every={h['every']!r}")
             if h["scope"] not in ("system", "particle"):
                 raise ValueError(f"hopping.scope must be 'system' or 'particle', got "
                                  f"{h['scope']!r}")

@@ -43,7 +43,7 @@ def _sticky_run(left, size, vel, tl, nxt, prv, alive, box, t_end, max_events,
             xd = left[d] + vel[d] * (t - tl[d])
             gap = xd - xc - 1.0
             gap -= box * np.floor(gap / box)
-            if gap > box - 1e-9 * box:   # touching, the ring wrapped the gap to ~box
+            if gap > box - 1e-9:         # touching: round-off wrapped the gap to ~box
                 gap = 0.0
             dt = gap / rel
             if t + dt < best:
@@ -104,6 +104,8 @@ def sticky_1d(positions, velocities, box, t_end, max_events=None) -> StickyResul
         raise ValueError(f"box must be positive and finite, got {box}")
     if not (math.isfinite(t_end) and t_end >= 0):
         raise ValueError(f"t_end must be finite and >= 0, got {t_end}")
+    if x.size == 0:
+        raise ValueError("need at least one rod")
     x = np.mod(x, box)
     order = np.argsort(x, kind="stable")
     x = x[order]
@@ -124,6 +126,9 @@ def sticky_1d(positions, velocities, box, t_end, max_events=None) -> StickyResul
     left = x.copy()
     nev = _sticky_run(left, size, v, tl, nxt, prv, alive, box, float(t_end), cap,
                       ev_t, ev_a, ev_b)
+    if nev == cap and cap < n - 1:
+        raise ValueError(f"max_events = {cap} merges were used up before t_end = {t_end}; "
+                         "raise max_events (at most N - 1 merges can happen)")
     keep = np.flatnonzero(alive)
     pos_end = np.mod(left[keep] + v[keep] * (t_end - tl[keep]), box)
     return StickyResult(merge_times=ev_t[:nev].copy(), cluster_left=pos_end,

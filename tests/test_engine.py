@@ -301,3 +301,33 @@ def test_evolve_result_wrapped_and_shaped():
     # rod 0 crosses the boundary, hits rod 2 from the right at t = 2.5 and stops
     assert res.collisions == 1
     np.testing.assert_allclose(np.sort(res.velocities), [-1.0, 0.0, 0.0])
+
+
+def test_bad_run_arguments_and_no_stepping_after_collapse():
+    pos = np.r_[0.0, 2.0 + np.arange(20.0)] + 10.0
+    vel = np.zeros(21)
+    vel[0] = 1.0
+    e = Engine(pos, vel, 100.0, restitution=0.3, delta=0.0)
+    with pytest.raises(ValueError, match="chunk_events"):
+        e.run_until(1.0, chunk_events=0)
+    with pytest.raises(InelasticCollapseError):
+        e.run_until(10.0)
+    with pytest.raises(InelasticCollapseError, match="cannot be run further"):
+        e.run_until(20.0)
+    for kw, match in ((dict(rebase_interval=float("nan")), "rebase_interval"),
+                      (dict(collapse_count=0), "collapse_count")):
+        with pytest.raises(ValueError, match=match):
+            Engine(pos, vel, 100.0, **kw)
+
+
+def test_sticky_sparse_ring_and_event_budget():
+    from sim.sticky1d import sticky_1d
+    r = sticky_1d([0.0, 1.5], [0.0, 1.0], 1e10, 1.0)       # a huge ring: no false merge
+    assert len(r.merge_times) == 0
+    x = np.arange(10) * 2.0
+    v = np.zeros(10)
+    v[0] = 1.0
+    with pytest.raises(ValueError, match="max_events"):
+        sticky_1d(x, v, 20.0, 1e6, max_events=3)
+    with pytest.raises(ValueError, match="at least one rod"):
+        sticky_1d([], [], 10.0, 1.0)

@@ -262,3 +262,49 @@ def test_export_curve_round_trips_through_fitting(tmp_path):
     np.testing.assert_allclose(curve.sigma, ens.stderr("radius"), rtol=1e-5)
     with pytest.raises(ValueError, match="no observable 'colour'"):
         export_curve(p, tmp_path / "x.csv", observable="colour")
+
+
+def test_a_failing_worker_is_not_hidden(monkeypatch):
+    from concurrent.futures import ThreadPoolExecutor
+    import sim.run as srun
+    real = srun._run_seed
+
+    def flaky(args):
+        if args[1] == 2:
+            raise RuntimeError("seed 2 broke")
+        return real(args)
+
+    monkeypatch.setattr(srun, "_run_seed", flaky)
+    s = Scene(**{**QUICK, "seeds": (1, 2)})
+    with ThreadPoolExecutor(2) as ex, pytest.raises(RuntimeError, match="seed 2 broke"):
+        run_ensemble(s, executor=ex)
+
+
+def test_ensemble_with_an_interrupted_run_is_written(tmp_path):
+    from sim.run import EnsembleResult
+    s = Scene(**{**QUICK, "seeds": (1, 2)})
+    full = run_scene(s, 1)
+    part = run_scene(s, 2, stop_after_samples=5)
+    ens = EnsembleResult(s, [full, part])
+    assert ens.meta["status"] == "interrupted" and len(ens.t) == 5
+    arrays, meta = read_result(write_result(ens, tmp_path / "p.npz"))
+    assert arrays["radius_runs"].shape == (2, 5)
+    with pytest.raises(ValueError, match="at least one run"):
+        EnsembleResult(s, [])
+
+
+def test_hopped_particles_leave_energy_and_moving_counts():
+    from sim.observables import measure
+    s = Scene(name="hop", box=60.0, phi=0.45, t_end=300.0, seeds=(3,),
+              effects={"hopping": {"kappa": 0.0, "every": 5}},
+              observables=("moving", "energy"))
+    sy = build_system(s, 3)
+    e = sy.engine
+    e.run_until(300 * sy.t_c)
+    assert e.counter("removed") > 20
+    obs = measure(e, e.time, sy.centre, s.box, s.observables)
+    fl = e.s["flags"]
+    live_moving = np.count_nonzero((fl & e.k.FL_MOVING) != 0) - e.counter("removed")
+    assert obs["moving"] == live_moving
+    live = (fl & e.k.FL_REMOVED) == 0
+    assert obs["energy"] == pytest.approx(0.5 * np.sum(e.velocities[live] ** 2), rel=1e-12)
