@@ -215,16 +215,6 @@ def pair_time(pos, vel, tloc, i, j, t, box):
 
 
 @njit(**KERNEL)
-def cell_of_coords(cc, nc):
-    c = 0
-    stride = 1
-    for k in range(DIM):
-        c += cc[k] * stride
-        stride *= nc
-    return c
-
-
-@njit(**KERNEL)
 def neighbour_cell(cellc, i, table, row, nc):
     """Flat index of the cell at offset table[row] from particle i's cell, -1 if outside
     the walls. (A row index rather than a view: views would need the runtime.)"""
@@ -500,8 +490,8 @@ def hop_decide(pos, vel, tloc, cellc, cell_head, nxt, offsets5, i, fs, ist, work
 
 
 @njit(**KERNEL)
-def hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id, cell_head, nxt, prv, heap, hkey,
-               hpos, flags, removed_ids, removed_time, i, fs, ist):
+def hop_remove(pos, vel, tloc, ncoll, cell_id, cell_head, nxt, prv, heap, hkey, hpos,
+               flags, removed_ids, removed_time, i, fs, ist):
     t = fs[F_T]
     advance(pos, vel, tloc, i, t)
     cell_unlink(i, cell_id[i], cell_head, nxt, prv)
@@ -530,8 +520,8 @@ def hopping_test(pos, vel, tloc, ncoll, ev_time, cellc, cell_id, cell_head, nxt,
             iwork[DIM + nd] = i
             nd += 1
     for q in range(nd):
-        hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id, cell_head, nxt, prv, heap,
-                   hkey, hpos, flags, removed_ids, removed_time, iwork[DIM + q], fs, ist)
+        hop_remove(pos, vel, tloc, ncoll, cell_id, cell_head, nxt, prv, heap, hkey, hpos,
+                   flags, removed_ids, removed_time, iwork[DIM + q], fs, ist)
 
 
 @njit(**KERNEL)
@@ -622,8 +612,8 @@ def run(pos, vel, tloc, ncoll, coll_time, coll_partner, coll_pcount, cross_time,
                             ist[I_NHOPTESTS] += 1
                             if hop_decide(pos, vel, tloc, cellc, cell_head, nxt,
                                           offsets5, p, fs, ist, work, iwork):
-                                hop_remove(pos, vel, tloc, ncoll, ev_time, cell_id,
-                                           cell_head, nxt, prv, heap, hkey, hpos, flags,
+                                hop_remove(pos, vel, tloc, ncoll, cell_id, cell_head,
+                                           nxt, prv, heap, hkey, hpos, flags,
                                            removed_ids, removed_time, p, fs, ist)
             continue
         # cell crossing or wall reflection

@@ -356,7 +356,11 @@ class EnsembleResult:
         """(n_runs, n_samples, ...) array of one observable (derived ones included),
         cut to the samples every run has."""
         m = self.n_samples
-        return np.stack([np.asarray(r.arrays()[name], dtype=float)[:m] for r in self.runs])
+        rows = []
+        for r in self.runs:
+            a = r.series[name] if name in r.series else derived(r.series)[name]
+            rows.append(np.asarray(a, dtype=float)[:m])
+        return np.stack(rows)
 
     def mean(self, name):
         """Mean over the runs, ignoring NaN (e.g. the first sample of a derived rate)."""
@@ -376,14 +380,12 @@ class EnsembleResult:
 
     def arrays(self) -> dict:
         out = {"t": self.t}
-        names = [k for k in self.runs[0].arrays() if k != "t" and not k.startswith("snapshot")]
-        for n in names:
+        first = self.runs[0]
+        for n in list(first.series) + list(derived(first.series)):
             out[f"{n}_mean"] = self.mean(n)
             out[f"{n}_stderr"] = self.stderr(n)
             out[f"{n}_runs"] = self.stack(n)
-        for k, v in self.runs[0].arrays().items():
-            if k.startswith("snapshot"):
-                out[k] = v
+        out.update({k: v for k, v in first.arrays().items() if k.startswith("snapshot")})
         return out
 
     @property

@@ -143,7 +143,9 @@ def test_round_trip_log_tau(logy, d):
     # ln tau carries a relative rounding ~ eps; y = exp(ln tau/(s+1)) turns that into
     # |ln tau|/(s+1) eps -- the conditioning of the log form, not an algorithmic error
     cond = 1.0 + abs(lt) * theory.bck_time_scaled(y, d) / y
-    assert abs(y2 - y) <= 4e-16 * cond * y + 1e-300
+    # 9e-16: four ulp near y ~ 1 (hypothesis found a 2-ulp round trip at y = 1.0000023,
+    # d = 1, against the earlier 4e-16), still 100x inside the 1e-13 target
+    assert abs(y2 - y) <= 9e-16 * cond * y + 1e-300
 
 
 # ---------------------------------------------------------------- domain policy
