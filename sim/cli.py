@@ -46,18 +46,19 @@ def register(sub) -> None:
 
 
 def make_executor(spec: str | None, workers: int | None):
-    """A concurrent.futures-style executor from a CLI spec (None: local processes)."""
+    """(executor, max_workers) for run_ensemble from a CLI spec: local processes
+    (None, workers), serial (None, 1), or a Dask cluster's executor."""
     if spec in (None, "local"):
-        return None
+        return None, workers
     if spec == "serial":
-        return "serial"
+        return None, 1
     if spec.startswith("dask://"):
         try:
             from dask.distributed import Client
         except ImportError as exc:
             raise SystemExit("--executor dask://... needs the optional dependency "
                              "dask[distributed]: pip install 'granular-shock[dask]'") from exc
-        return Client(spec[len("dask://"):]).get_executor()
+        return Client(spec[len("dask://"):]).get_executor(), workers
     raise SystemExit(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
 
 
@@ -82,9 +83,7 @@ def _sweep(args) -> int:
     except (ValueError, OSError) as exc:
         print(f"shock sweep: {exc}", file=sys.stderr)
         return 2
-    ex = make_executor(args.executor, args.workers)
-    workers = 1 if ex == "serial" else args.workers
-    ex = None if ex == "serial" else ex
+    ex, workers = make_executor(args.executor, args.workers)
     log = (lambda m: None) if args.quiet else print
     run_sweep(scenes, args.out, executor=ex, max_workers=workers, log=log)
     return 0
@@ -111,12 +110,8 @@ def _simulate(args) -> int:
                         resume=args.resume, checkpoint_every=args.checkpoint_every)
         result = EnsembleResult(scene, [run])
     else:
-        ex = make_executor(args.executor, args.workers)
-        if ex == "serial":
-            result = run_ensemble(scene, max_workers=1, progress=progress)
-        else:
-            result = run_ensemble(scene, executor=ex, max_workers=args.workers,
-                                  progress=progress)
+        ex, workers = make_executor(args.executor, args.workers)
+        result = run_ensemble(scene, executor=ex, max_workers=workers, progress=progress)
     path = write_result(result, args.out)
     status = result.meta["status"]
     if not args.quiet:

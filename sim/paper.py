@@ -582,9 +582,8 @@ def register(sub) -> None:
 
 def _paper(args) -> int:
     from .cli import make_executor
-    ex = make_executor(args.executor, None)
-    res = run_figures(args.figure, args.scale, args.out, args.quiet,
-                      executor=None if ex == "serial" else ex)
+    ex, _ = make_executor(args.executor, None)
+    res = run_figures(args.figure, args.scale, args.out, args.quiet, executor=ex)
     if not args.quiet:
         print(f"[paper] report: {Path(args.out) / 'report.md'}")
     return 1 if any(isinstance(r, str) for r in res.values()) else 0
