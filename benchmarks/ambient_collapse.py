@@ -12,21 +12,10 @@ import argparse
 import time
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
+from fitting import best_collapse_exponent, collapse_spread
 from sim.run import run_ensemble
 from sim.scene import Scene
-
-
-def spread(a, curves):
-    xs = [np.log(t) + a * np.log(lam) for lam, t, y in curves]
-    lo = max(x.min() for x in xs)
-    hi = min(x.max() for x in xs)
-    if hi - lo < 1.0:
-        return np.inf
-    g = np.linspace(lo, hi, 30)
-    ys = np.vstack([np.interp(g, x, y) for x, (lam, t, y) in zip(xs, curves)])
-    return float(np.mean(np.std(ys, axis=0)))
 
 
 def main(argv=None):
@@ -45,16 +34,16 @@ def main(argv=None):
         ens = run_ensemble(s, max_workers=min(2, len(args.seeds)))
         t, R = ens.t, ens.mean("radius_I")
         keep = (t >= 3.0) & (R < args.box / 3)
-        curves.append((lam, t[keep], np.log(R[keep] * t[keep] ** (-1 / 3))))
+        curves.append((lam, t[keep], R[keep]))
         print(f"Lambda = {lam:g}: done ({time.perf_counter() - t0:.0f} s)", flush=True)
-    best = minimize_scalar(lambda a: spread(a, curves), bounds=(0.5, 3.0), method="bounded")
+    best_a, best_spread = best_collapse_exponent(curves)
     grid = np.linspace(0.8, 2.2, 15)
     print("| a | collapse spread (mean sd of ln R_I t^-1/3) |")
     print("|---:|---:|")
     for a in grid:
-        print(f"| {a:.1f} | {spread(a, curves):.4f} |")
-    print(f"\nbest a = {best.x:.3f} (spread {best.fun:.4f}); a = 1.5 gives "
-          f"{spread(1.5, curves):.4f}; box {args.box:g}, t <= {args.t_end:g} t_c, "
+        print(f"| {a:.1f} | {collapse_spread(a, curves):.4f} |")
+    print(f"\nbest a = {best_a:.3f} (spread {best_spread:.4f}); a = 1.5 gives "
+          f"{collapse_spread(1.5, curves):.4f}; box {args.box:g}, t <= {args.t_end:g} t_c, "
           f"Lambda = {args.lams}, seeds {args.seeds}")
 
 

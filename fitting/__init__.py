@@ -21,7 +21,8 @@ from .compare import Comparison, FitError, ModelFit, compare_models, fit_model
 from .slope import LocalSlope, Window, local_slope, log_noise, propose_windows
 from .io import Curve, load_curve, load_curves, read_metadata, write_curve
 from .bundled import bundled_datasets, compare_bundled, data_dir
-from .collapse import Collapse, collapse_curves
+from .collapse import (Collapse, best_collapse_exponent, collapse_curves, collapse_spread,
+                       crossover_exponent, crossover_time)
 from .errors import BootstrapResult, bootstrap
 
 __all__ = [
@@ -33,5 +34,6 @@ __all__ = [
     "local_slope", "LocalSlope", "log_noise", "propose_windows", "Window",
     "load_curve", "load_curves", "Curve", "read_metadata", "write_curve",
     "bundled_datasets", "compare_bundled", "data_dir",
-    "collapse_curves", "Collapse", "bootstrap", "BootstrapResult",
+    "collapse_curves", "Collapse", "crossover_time", "crossover_exponent",
+    "collapse_spread", "best_collapse_exponent", "bootstrap", "BootstrapResult",
 ]

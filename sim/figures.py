@@ -163,12 +163,16 @@ def fig_bundled(curves):
     return fig
 
 
-def fig_ambient(curves, collapse, t_periodic):
-    """curves: list of (Lambda, t, R_I). collapse: None or (x_fit, f_fit)."""
-    fig, axes = new_figure(1, 2, figsize=(9, 4))
-    ax, ax2 = axes[0]
+def fig_ambient(curves, collapse, t_periodic, crossover=None):
+    """curves: list of (Lambda, t, R_I), Lambda = 0 the reference. collapse: None or
+    (x_fit, f_fit). crossover: None or (Lambdas, t_x, t_x_err), drawn in a third panel
+    with a Lambda^(-3/2) guide."""
+    ncol = 3 if crossover is not None else 2
+    fig, axes = new_figure(1, ncol, figsize=(4.5 * ncol, 4))
+    ax, ax2 = axes[0][0], axes[0][1]
     for i, (lam, t, R) in enumerate(curves):
-        ax.plot(t, R, "o-", ms=2.5, lw=1, color=_C[i], label=f"Lambda = {lam:g}")
+        ax.plot(t, R, "o-", ms=2.5, lw=1, color=_C[i % len(_C)] if lam > 0 else "k",
+                label=f"Lambda = {lam:.4g}")
     t0 = curves[0][1]
     k = len(t0) // 3
     _guide(ax, t0, curves[0][2][k], t0[k], 1 / 3, "t^(1/3)", color="r", ls="-")
@@ -180,8 +184,8 @@ def fig_ambient(curves, collapse, t_periodic):
     shade_periodic(ax, t_periodic)
     for i, (lam, t, R) in enumerate(curves):
         if lam > 0:
-            ax2.plot(t * lam ** 1.5, R * t ** (-1 / 3), "o-", ms=2.5, lw=1, color=_C[i],
-                     label=f"Lambda = {lam:g}")
+            ax2.plot(t * lam ** 1.5, R * t ** (-1 / 3), "o-", ms=2.5, lw=1,
+                     color=_C[i % len(_C)], label=f"Lambda = {lam:.4g}")
     if collapse is not None:
         ax2.plot(collapse[0], collapse[1], "k-", lw=1, label="fitted f(x)")
     ax2.set_xscale("log")
@@ -190,6 +194,21 @@ def fig_ambient(curves, collapse, t_periodic):
     ax2.set_ylabel("R t^(-1/3)")
     ax2.set_title("collapse R = t^(1/3) f(t Lambda^(3/2))", fontsize=8)
     ax2.legend(fontsize=7, frameon=False)
+    if crossover is not None:
+        ax3 = axes[0][2]
+        lam, tx, err = (np.asarray(a, float) for a in crossover)
+        ok = np.isfinite(tx)
+        ax3.errorbar(lam[ok], tx[ok], yerr=np.where(np.isfinite(err[ok]), err[ok], 0),
+                     fmt="o", ms=4, color="C0", label="t_x (R_I = 0.8 R_0)")
+        if ok.any():
+            j = int(np.flatnonzero(ok)[ok.sum() // 2])
+            ll = np.geomspace(lam[ok].min(), lam[ok].max(), 20)
+            ax3.plot(ll, tx[j] * (ll / lam[j]) ** -1.5, "r-", lw=1, label="Lambda^(-3/2)")
+        ax3.set_xscale("log")
+        ax3.set_yscale("log")
+        ax3.set_xlabel("Lambda")
+        ax3.set_ylabel("crossover time t_x / t_c")
+        ax3.legend(fontsize=7, frameon=False)
     return fig
 
 

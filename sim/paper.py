@@ -35,13 +35,31 @@ class Variant:
     changes: dict = field(default_factory=dict)        # every scale
     quick: dict = field(default_factory=dict)          # quick/tiny scale only
     paper: dict = field(default_factory=dict)          # paper scale only
+    scales: tuple = SCALES                             # the scales that run this variant
+
+
+def _ambient_paper(lam_inv: int) -> Variant:
+    """Paper-scale ambient variant Lambda = 1/lam_inv, run to t = 5 Lambda^(-3/2) (the
+    crossover falls near 1.5 Lambda^(-3/2)), about 8 samples per decade."""
+    lam = 1.0 / lam_inv
+    t_end = float(f"{5.0 * lam ** -1.5:.3g}")
+    return Variant(f"Lambda = 1/{lam_inv}", {"effects": {"ambient": {"lam": lam}}},
+                   paper={"t_end": t_end, "n_samples": int(8 * math.log10(t_end)) + 1,
+                          "seeds": (1, 2, 3, 4)},
+                   scales=("paper",))
+
+
+_PAPER_LAMBDAS = (100, 200, 400, 800, 1600, 3200)
 
 
 # figure number -> (name, title, variants); figure 5 has no simulation
 FIGURES = {
     1: ("snapshots", "moving/stationary particles", [Variant("r = 0.1")]),
     2: ("radial_momentum", "radial momentum vs t", [
-        Variant("delta = 1e-2", {"delta": 1e-2}),
+        # delta = 1e-2 to 1e6 t_c at paper scale costs > 24 CPU-min per realisation (the
+        # gas behind the front stays elastic below delta and keeps colliding); to 3e5:
+        # 80 s. delta = 1e-6 to 1e5: 100 s (1.6e8 collisions, 77 % under the delta rule)
+        Variant("delta = 1e-2", {"delta": 1e-2}, {}, {"t_end": 3e5}),
         Variant("delta = 1e-4", {"delta": 1e-4}),
         Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}, {"t_end": 1e5}),
         Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}),
@@ -54,16 +72,32 @@ FIGURES = {
     ]),
     5: ("bundled", "SYNTHETIC experiment-like data", []),
     6: ("ambient", "ambient temperature", [
-        Variant("Lambda = 0.02", {"effects": {"ambient": {"lam": 0.02}}}),
-        Variant("Lambda = 0.05", {"effects": {"ambient": {"lam": 0.05}}}),
-        Variant("Lambda = 0.1", {"effects": {"ambient": {"lam": 0.1}}}),
+        # the Lambda = 0 reference (ambient effect named, bit-identical to the plain scene)
+        # defines the crossover time t_x: R_Lambda(t_x) = 0.8 R_0(t_x)
+        Variant("Lambda = 0", {"effects": {"ambient": {"lam": 0.0}}},
+                paper={"t_end": 9.05e5, "n_samples": 48, "seeds": (1, 2, 3, 4)}),
+        Variant("Lambda = 0.02", {"effects": {"ambient": {"lam": 0.02}}},
+                scales=("quick", "tiny")),
+        Variant("Lambda = 0.05", {"effects": {"ambient": {"lam": 0.05}}},
+                scales=("quick", "tiny")),
+        Variant("Lambda = 0.1", {"effects": {"ambient": {"lam": 0.1}}},
+                scales=("quick", "tiny")),
+        *[_ambient_paper(k) for k in _PAPER_LAMBDAS],
     ]),
-    8: ("ambient_snapshots", "ambient snapshots, Lambda = 1/800", [Variant("Lambda = 1/800")]),
+    8: ("ambient_snapshots", "ambient snapshots, Lambda = 1/800", [
+        Variant("Lambda = 1/800", paper={"seeds": (1,), "t_end": 2e5, "n_samples": 43,
+                                         "snapshot_times": (1e3, 1e4, 4e4, 2e5)})]),
     7: ("hopping", "hopping kappa = 0.2", [
         Variant("no hopping, v0 = 1", {"effects": {}}),
-        Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}),
-        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}),
-        Variant("kappa = 0.2, v0 = 2", {"v0": 2.0}),
+        Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}, scales=("quick", "tiny")),
+        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny")),
+        Variant("kappa = 0.2, v0 = 2", {"v0": 2.0}, scales=("quick", "tiny")),
+        # paper scale: the per-particle schedule (test a particle after each of its own
+        # collisions, O(1) per collision); the paper's schedule scans every moving
+        # particle each 100 collisions, O(N_moving), unaffordable at L = 1000 (docs/effects.md)
+        *[Variant(f"kappa = 0.2, v0 = {v0:g}, per-particle tests",
+                  {"v0": float(v0), "effects": {"hopping": {"scope": "particle", "every": 1}}},
+                  scales=("paper",)) for v0 in (1, 10, 100)],
     ]),
 }
 
@@ -120,17 +154,32 @@ def scene_for(n: int, variant: Variant, scale: str) -> Scene:
     return s.replace(name=f"{base.name}_{_slug(variant.label)}")
 
 
+def variants(n: int, scale: str) -> list:
+    """The variants of figure `n` that run at `scale`."""
+    return [v for v in FIGURES[n][2] if scale in v.scales]
+
+
 def _slug(s):
     return "".join(c if c.isalnum() else "_" for c in s).strip("_")
 
 
 # ---- helpers -----------------------------------------------------------------------
 _EXECUTOR = None      # set by run_figures: a concurrent.futures-style executor or None
+_REUSE = False        # set by run_figures: load saved ensembles whose scene hash matches
 
 
-def _run(scene, workers=2):
-    from .run import run_ensemble
-    return run_ensemble(scene, executor=_EXECUTOR, max_workers=workers)
+def _run(scene, path, workers=2):
+    """The ensemble of `scene`, written to `path` (.npz + .json). With reuse on, a
+    complete file at `path` holding the same scene (same hash) is loaded instead."""
+    from .run import load_ensemble, read_result, run_ensemble, write_result
+    path = Path(path).with_suffix(".npz")
+    if _REUSE and path.exists():
+        _, meta = read_result(path)
+        if meta.get("scene_hash") == scene.hash() and meta.get("status") == "complete":
+            return load_ensemble(path)
+    ens = run_ensemble(scene, executor=_EXECUTOR, max_workers=workers)
+    write_result(ens, path)
+    return ens
 
 
 def t_periodic(ens) -> float:
@@ -185,9 +234,7 @@ def _fit(t, R, err, models, window):
 # ---- figures -----------------------------------------------------------------------
 def figure_1(scale, figdir, data_dir):
     from . import figures
-    from .run import write_result
-    ens = _run(scene_for(1, FIGURES[1][2][0], scale))
-    write_result(ens, data_dir / "fig_1")
+    ens = _run(scene_for(1, variants(1, scale)[0], scale), data_dir / "fig_1")
     run0 = ens.runs[0]
     box = ens.scene.box
     rf = dict(zip(run0.t, run0.series["radius_front"]))
@@ -212,11 +259,9 @@ def figure_1(scale, figdir, data_dir):
 
 def figure_2(scale, figdir, data_dir):
     from . import figures
-    from .run import write_result
     curves, cols, nums, tps = [], {}, {}, []
-    for v in FIGURES[2][2]:
-        ens = _run(scene_for(2, v, scale))
-        write_result(ens, data_dir / f"fig_2_{_slug(v.label)}")
+    for v in variants(2, scale):
+        ens = _run(scene_for(2, v, scale), data_dir / f"fig_2_{_slug(v.label)}")
         t = ens.t
         p, e = ens.mean("radial_momentum"), ens.stderr("radial_momentum")
         share = ens.mean("delta_share")
@@ -253,9 +298,7 @@ def _periodic_text(tp):
 
 def figure_3(scale, figdir, data_dir):
     from . import figures
-    from .run import write_result
-    ens = _run(scene_for(3, FIGURES[3][2][0], scale))
-    write_result(ens, data_dir / "fig_3")
+    ens = _run(scene_for(3, variants(3, scale)[0], scale), data_dir / "fig_3")
     t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
     tp = t_periodic(ens)
     t_fit = 100.0 if scale != "tiny" else 30.0
@@ -282,11 +325,9 @@ def figure_3(scale, figdir, data_dir):
 
 def figure_4(scale, figdir, data_dir):
     from . import figures
-    from .run import write_result
     curves, cols, nums, tps = [], {}, {}, []
-    for v in FIGURES[4][2]:
-        ens = _run(scene_for(4, v, scale))
-        write_result(ens, data_dir / f"fig_4_{_slug(v.label)}")
+    for v in variants(4, scale):
+        ens = _run(scene_for(4, v, scale), data_dir / f"fig_4_{_slug(v.label)}")
         t = ens.t
         n, nr = ens.mean("collisions_per_distance"), ens.mean("N_times_R")
         tp = t_periodic(ens)
@@ -343,14 +384,21 @@ def figure_5(scale, figdir, data_dir, quiet=True):
     return nums
 
 
+CROSSOVER_RATIO = 0.8    # t_x: first time R_Lambda < 0.8 R_0
+
+
 def figure_6(scale, figdir, data_dir):
+    """R_I(t) for several Lambda beside the Lambda = 0 reference; the crossover time t_x
+    (R_Lambda / R_0 < 0.8) per seed, the slope of ln t_x against ln Lambda (paper -3/2),
+    the exponent a that best collapses R t^(-1/3) against t Lambda^a (paper 3/2), and
+    the joint fit of the scaling form."""
     import fitting
     from . import figures
-    curves, cols, nums = [], {}, {}
+    curves, cols, nums, runs = [], {}, {}, {}
     tp = math.inf
-    for v in FIGURES[6][2]:
+    for v in variants(6, scale):
         sc = scene_for(6, v, scale)
-        ens = _run(sc)
+        ens = _run(sc, data_dir / f"fig_6_{_slug(v.label)}")
         lam = sc.effects["ambient"]["lam"]
         t = ens.t
         R = ens.mean("radius_I")
@@ -358,44 +406,59 @@ def figure_6(scale, figdir, data_dir):
         if hit.size:
             tp = min(tp, t[hit[0]])
         curves.append((lam, t, R))
+        runs[lam] = ens.stack("radius_I")
         s = _slug(v.label)
-        cols.update({f"t_{s}": t, f"R_I_{s}": R})
-        ok = (t >= 3) & (t <= t[-1])
-        fit = _fit(t, R, None, ("power",), (t[-1] / 30, t[-1]))[0]
-        nums[f"{v.label}: late exponent of R_I (last 1.5 decades)"] = _fmt(
-            fit.value("alpha"), fit.stderr("alpha"))
-        del ok
-    # collapse quality: spread of y = R t^(-1/3) across Lambda at common x
-    xs = [t * lam ** 1.5 for lam, t, R in curves]
-    ys = [R * t ** (-1 / 3) for lam, t, R in curves]
-    lo = max(x[x > 0].min() for x in xs)
-    hi = min(x.max() for x in xs)
-    spread_c = np.nan
+        cols.update({f"t_{s}": t, f"R_I_{s}": R, f"R_I_err_{s}": ens.stderr("radius_I")})
+    ref = [c for c in curves if c[0] == 0]
+    hot = [c for c in curves if c[0] > 0]
+    lams, txs, txe = [], [], []
+    if ref:
+        _, t0, R0 = ref[0]
+        for lam, t, R in hot:
+            per_seed = np.array([fitting.crossover_time(t, r, t0, R0, CROSSOVER_RATIO,
+                                                        t_min=3.0) for r in runs[lam]])
+            good = per_seed[np.isfinite(per_seed)]
+            tx = float(np.exp(np.mean(np.log(good)))) if good.size else np.nan
+            err = (tx * np.std(np.log(good), ddof=1) / np.sqrt(good.size)
+                   if good.size > 1 else np.nan)
+            lams.append(lam); txs.append(tx); txe.append(err)
+            nums[f"Lambda = {lam:.4g}: crossover t_x (R_I < {CROSSOVER_RATIO} R_0), "
+                 f"t_x Lambda^1.5"] = (f"{_fmt(tx, err)} ({good.size}/{per_seed.size} seeds), "
+                                       f"{_fmt(tx * lam ** 1.5)}")
+        b, be = fitting.crossover_exponent(lams, txs, txe if np.all(np.isfinite(txe))
+                                           else None)
+        nums["slope of ln t_x vs ln Lambda (paper -3/2)"] = _fmt(b, be)
+        cols.update({"crossover_Lambda": lams, "crossover_t_x": txs, "crossover_t_x_err": txe})
+    crossover = (np.array(lams), np.array(txs), np.array(txe)) if lams else None
+    if len(hot) >= 2:
+        late = [(lam, t[t >= 3.0], R[t >= 3.0]) for lam, t, R in hot]
+        try:
+            a, sp = fitting.best_collapse_exponent(late)
+            nums["collapse exponent a minimising the spread of ln(R t^-1/3) at common "
+                 "t Lambda^a (paper 3/2)"] = f"{a:.3f} (spread {sp:.3g}; at a = 1.5: " \
+                f"{fitting.collapse_spread(1.5, late):.3g}; no rescaling, a = 0: " \
+                f"{fitting.collapse_spread(0.0, late):.3g})"
+        except ValueError as exc:
+            nums["collapse exponent"] = f"n/a ({exc})"
     coll = None
-    if hi > lo:
-        xg = np.geomspace(lo, hi, 12)
-        yg = np.vstack([np.exp(np.interp(np.log(xg), np.log(x), np.log(y)))
-                        for x, y in zip(xs, ys)])
-        spread_c = float(np.mean(np.std(np.log(yg), axis=0)))
-    tg = np.geomspace(max(c[1][0] for c in curves), min(c[1][-1] for c in curves), 12)
-    yt = np.vstack([np.exp(np.interp(np.log(tg), np.log(t), np.log(R * t ** (-1 / 3))))
-                    for lam, t, R in curves])
-    spread_t = float(np.mean(np.std(np.log(yt), axis=0)))
-    try:
-        cl = fitting.collapse_curves([(t, R, None, lam) for lam, t, R in curves],
-                                     window=(3.0, curves[0][1][-1]))
-        xx = np.geomspace(min(x.min() for x in xs), max(x.max() for x in xs), 100)
-        coll = (xx, cl.f(xx))
-        p = cl.fit.params
-        nums["collapse fit f(x) = A[1+(x/xc)^s]^((beta-1/3)/s): beta, xc"] = (
-            f"beta = {_fmt(*p['beta'])}, xc = {_fmt(*p['xc'])}, redchi = {cl.fit.redchi:.3g}")
-    except Exception as exc:  # noqa: BLE001 - a failed joint fit is reported, not fatal
-        nums["collapse fit"] = f"failed: {exc}"
-    nums["collapse spread: mean sd of ln(R t^-1/3) at common t Lambda^1.5"] = _fmt(spread_c)
-    nums["same spread at common t (no rescaling), for comparison"] = _fmt(spread_t)
-    fig = figures.fig_ambient(curves, coll, tp)
+    if len(hot) >= 2:
+        try:
+            cl = fitting.collapse_curves([(t, R, None, lam) for lam, t, R in hot],
+                                         window=(3.0, max(c[1][-1] for c in hot)))
+            xs = [t * lam ** 1.5 for lam, t, R in hot]
+            xx = np.geomspace(min(x.min() for x in xs), max(x.max() for x in xs), 100)
+            coll = (xx, cl.f(xx))
+            p = cl.fit.params
+            nums["collapse fit f(x) = A[1+(x/xc)^s]^((beta-1/3)/s): beta, xc"] = (
+                f"beta = {_fmt(*p['beta'])}, xc = {_fmt(*p['xc'])}, "
+                f"redchi = {cl.fit.redchi:.3g}")
+        except Exception as exc:  # noqa: BLE001 - a failed joint fit is reported, not fatal
+            nums["collapse fit"] = f"failed: {exc}"
+    fig = figures.fig_ambient(curves, coll, tp, crossover)
     figures.save(fig, figdir / "fig6_ambient")
-    _write_csv(figdir / "fig6_ambient.csv", cols, "I-cloud radius (observable radius_I)")
+    _write_csv(figdir / "fig6_ambient.csv", cols,
+               "I-cloud radius (observable radius_I, mean and stderr over seeds); crossover "
+               f"t_x: first time R_I < {CROSSOVER_RATIO} R_I(Lambda = 0)")
     nums["periodic"] = _periodic_text(tp)
     return nums
 
@@ -404,10 +467,8 @@ def figure_8(scale, figdir, data_dir):
     """Paper Fig. snapshots: I (red) and E (green) particles at Lambda = 1/800; the rim
     grows, then blurs once its speed falls to the thermal speed Lambda v0."""
     from . import figures
-    from .run import write_result
-    sc = scene_for(8, FIGURES[8][2][0], scale)
-    ens = _run(sc)
-    write_result(ens, data_dir / "fig_8")
+    sc = scene_for(8, variants(8, scale)[0], scale)
+    ens = _run(sc, data_dir / "fig_8")
     run0 = ens.runs[0]
     box = sc.box
     lam = sc.effects["ambient"]["lam"]
@@ -432,11 +493,9 @@ def figure_8(scale, figdir, data_dir):
 
 def figure_7(scale, figdir, data_dir):
     from . import figures
-    from .run import write_result
     curves, cols, nums, tps = [], {}, {}, []
-    for v in FIGURES[7][2]:
-        ens = _run(scene_for(7, v, scale))
-        write_result(ens, data_dir / f"fig_7_{_slug(v.label)}")
+    for v in variants(7, scale):
+        ens = _run(scene_for(7, v, scale), data_dir / f"fig_7_{_slug(v.label)}")
         t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
         tp = t_periodic(ens)
         tps.append(tp)
@@ -473,17 +532,20 @@ CLAIMS = {
 
 
 def run_figures(figures=None, scale="quick", out="results/paper", quiet=False,
-                stream=None, executor=None) -> dict:
+                stream=None, executor=None, reuse=False) -> dict:
     """Make the figures (numbers in `figures`, default all) at `scale` into OUT/figures,
-    write OUT/report.md; returns {n: numbers dict or error string}. `executor` (any
-    concurrent.futures-style executor, e.g. a Dask client's) runs the realisations;
-    default: local processes."""
-    global _EXECUTOR
-    _EXECUTOR = executor
+    write OUT/report.md; returns {n: numbers dict or error string}. Every ensemble is
+    saved in OUT/data (npz + json). `executor` (any concurrent.futures-style executor,
+    e.g. a Dask client's) runs the realisations; default: local processes. reuse=True
+    loads a saved ensemble instead of running it when its scene hash matches and it is
+    complete: redraws figures and report from saved data, or resumes a long run of
+    figures after the last finished ensemble."""
+    global _EXECUTOR, _REUSE
+    _EXECUTOR, _REUSE = executor, bool(reuse)
     try:
         return _run_figures(figures, scale, out, quiet, stream)
     finally:
-        _EXECUTOR = None
+        _EXECUTOR, _REUSE = None, False
 
 
 def _run_figures(figures, scale, out, quiet, stream):
@@ -577,13 +639,17 @@ def register(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     p.add_argument("--executor", default=None,
                    help="local (default) or dask://HOST:PORT (needs the dask extra)")
+    p.add_argument("--reuse", action="store_true",
+                   help="load ensembles saved in OUT/data for the same scene (hash) instead "
+                   "of running them: redraw from saved data, or resume after a stop")
     p.set_defaults(func=_paper)
 
 
 def _paper(args) -> int:
     from .cli import make_executor
     ex, _ = make_executor(args.executor, None)
-    res = run_figures(args.figure, args.scale, args.out, args.quiet, executor=ex)
+    res = run_figures(args.figure, args.scale, args.out, args.quiet, executor=ex,
+                      reuse=args.reuse)
     if not args.quiet:
         print(f"[paper] report: {Path(args.out) / 'report.md'}")
     return 1 if any(isinstance(r, str) for r in res.values()) else 0

@@ -465,6 +465,29 @@ def read_result(path) -> tuple[dict, dict]:
     return arrays, meta
 
 
+def load_ensemble(path) -> EnsembleResult:
+    """The EnsembleResult of a file written by ``write_result(ensemble, path)``: per-run
+    series of the scene's observables (derived ones are recomputed), the run metadata,
+    and the snapshots of the first run (the only ones an ensemble file stores)."""
+    arrays, meta = read_result(path)
+    if "runs" not in meta or "n_runs" not in meta:
+        raise ValueError(f"{path} holds a single run, not an ensemble")
+    scene = Scene.from_dict(meta["scene"])
+    t = arrays["t"]
+    snaps = []
+    i = 0
+    while f"snapshot{i}_t" in arrays:
+        snaps.append((float(arrays[f"snapshot{i}_t"]), arrays[f"snapshot{i}_positions"],
+                      arrays[f"snapshot{i}_moving"], arrays[f"snapshot{i}_type"]))
+        i += 1
+    runs = []
+    for j, rm in enumerate(meta["runs"]):
+        series = {n: arrays[f"{n}_runs"][j] for n in scene.observables}
+        runs.append(RunResult(t=t, series=series, snapshots=snaps if j == 0 else [],
+                              meta=rm))
+    return EnsembleResult(scene, runs)
+
+
 def export_curve(result_path, out_csv, observable="radius", command=None) -> Path:
     """Write one ensemble observable as a curve for `fitting`: CSV (t, R, sigma_R =
     standard error over the realisations) and a JSON sidecar naming the scene that made

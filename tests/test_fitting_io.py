@@ -194,3 +194,53 @@ def test_compare_models_returns_one_result_per_model_in_order():
         assert np.isfinite([r.aic, r.bic, r.redchi]).all()
     with pytest.raises(KeyError, match="no model 'energy'"):
         comp["energy"]
+
+
+def _scaling_curves(lams, f, t=None, b=1.5):
+    t = np.geomspace(1.0, 1e7, 400) if t is None else t
+    return t, [(lam, t, t ** (1 / 3) * f(t * lam ** b)) for lam in lams]
+
+
+def test_crossover_times_and_their_exponent_recover_the_scaling_form():
+    f = lambda x: (1 + x) ** (-1 / 3)                      # noqa: E731
+    lams = [1e-2, 5e-3, 2.5e-3, 1.25e-3]
+    t, curves = _scaling_curves(lams, f)
+    r0 = t ** (1 / 3)
+    x_star = 0.8 ** -3 - 1                                  # f(x*) = 0.8
+    tx = [fitting.crossover_time(tt, R, t, r0, 0.8) for lam, tt, R in curves]
+    np.testing.assert_allclose(np.array(tx) * np.array(lams) ** 1.5, x_star, rtol=2e-3)
+    b, be = fitting.crossover_exponent(lams, tx)
+    assert b == pytest.approx(-1.5, abs=2e-3) and be < 1e-2
+    # with a different exponent in the data the measured slope follows it
+    t, curves12 = _scaling_curves(lams, f, b=1.2)
+    tx12 = [fitting.crossover_time(tt, R, t, r0, 0.8) for lam, tt, R in curves12]
+    assert fitting.crossover_exponent(lams, tx12)[0] == pytest.approx(-1.2, abs=2e-3)
+    a, spread = fitting.best_collapse_exponent(curves)
+    assert a == pytest.approx(1.5, abs=0.01) and spread < 1e-3
+    assert fitting.collapse_spread(1.0, curves) > 20 * spread
+    assert fitting.best_collapse_exponent(curves12)[0] == pytest.approx(1.2, abs=0.01)
+
+
+def test_crossover_time_hard_cases():
+    t = np.geomspace(1, 1e4, 50)
+    r0 = t ** (1 / 3)
+    assert np.isnan(fitting.crossover_time(t, r0, t, r0))            # never crosses
+    assert fitting.crossover_time(t, 0.5 * r0, t, r0) == t[0]        # crossed before t[0]
+    R = r0 * np.where(t > 100, 0.5, 1.0)
+    R[3] = np.nan                                                    # a gap is skipped
+    tx = fitting.crossover_time(t, R, t, r0)
+    i = np.searchsorted(t, 100)                 # bracketed by the samples around the step
+    assert t[i - 1] < tx < t[i]
+    # times outside the reference are not extrapolated
+    assert np.isnan(fitting.crossover_time(t * 1e5, 0.1 * r0, t, r0))
+    with pytest.raises(ValueError, match="ratio"):
+        fitting.crossover_time(t, r0, t, r0, ratio=1.2)
+    b, be = fitting.crossover_exponent([0.1, 0.05], [10.0, np.nan])
+    assert np.isnan(b) and np.isnan(be)                               # one point: no slope
+    b, be = fitting.crossover_exponent([0.1, 0.05], [10.0, 28.0])
+    assert np.isfinite(b) and np.isnan(be)                            # two: no error
+    b, be = fitting.crossover_exponent([0.1, 0.05, 0.025], [10.0, 28.0, 80.0],
+                                       [1.0, 2.8, 8.0])
+    assert -1.6 < b < -1.4 and 0 < be < 0.2
+    with pytest.raises(ValueError, match="two curves"):
+        fitting.best_collapse_exponent(curves=[(0.1, t, r0)])

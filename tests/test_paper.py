@@ -1,5 +1,6 @@
 """The paper figures pipeline (sim.paper): tiny runs of a few figures and the paper-scale
 scene mapping (paper scale is never run in tests)."""
+import math
 import re
 
 import pytest
@@ -36,8 +37,37 @@ def test_paper_scale_mapping():
     # elastic blast (R ~ t^(1/2)) reaches 0.3 L by 1e4 t_c, so it stops there
     el = paper.scene_for(2, paper.FIGURES[2][2][3], "paper")
     assert el.restitution == 1.0 and el.t_end == 1e4 and el.box == 1000.0
-    amb = paper.scene_for(6, paper.FIGURES[6][2][0], "paper")
-    assert amb.effects["ambient"]["lam"] == 0.02 and amb.box == 1000.0
+    amb = paper.variants(6, "paper")
+    assert [v.label for v in amb][0] == "Lambda = 0"        # the reference comes first
+    lams = [paper.scene_for(6, v, "paper").effects["ambient"]["lam"] for v in amb]
+    assert lams[0] == 0.0 and min(lams[1:]) <= 1 / 3200 and max(lams) == 0.01
+    assert all(paper.scene_for(6, v, "paper").box == 1000.0 for v in amb)
+    assert 0.02 in [paper.scene_for(6, v, "quick").effects["ambient"]["lam"]
+                    for v in paper.variants(6, "quick")]
+
+
+def test_paper_scale_ambient_runs_to_a_fixed_multiple_of_the_crossover():
+    # each Lambda runs to t = 5 Lambda^(-3/2), i.e. the same range of t Lambda^(3/2)
+    # (the collapse variable); the Lambda = 0 reference covers the longest of them
+    scenes = [paper.scene_for(6, v, "paper") for v in paper.variants(6, "paper")]
+    ref, hot = scenes[0], scenes[1:]
+    for s in hot:
+        lam = s.effects["ambient"]["lam"]
+        assert s.t_end * lam ** 1.5 == pytest.approx(5.0, rel=5e-3)   # 3 digits
+        assert s.t_end <= ref.t_end
+        assert (s.n_samples - 1) / math.log10(s.t_end) >= 7      # >= 7 samples per decade
+
+
+def test_paper_scale_hopping_uses_large_v0_and_the_per_particle_schedule():
+    vs = paper.variants(7, "paper")
+    scenes = [paper.scene_for(7, v, "paper") for v in vs]
+    assert "hopping" not in scenes[0].effects              # the no-hopping reference
+    hop = scenes[1:]
+    assert sorted(s.v0 for s in hop) == [1.0, 10.0, 100.0]
+    assert all(s.effects["hopping"]["scope"] == "particle" and s.box == 1000.0 for s in hop)
+    assert all(s.effects["hopping"]["scope"] == "system"
+               for s in (paper.scene_for(7, v, "quick") for v in paper.variants(7, "quick"))
+               if "hopping" in s.effects)
 
 
 def test_quick_scenes_are_small():
@@ -77,3 +107,38 @@ def test_dear_variants_are_shorter_at_paper_scale():
     assert s.box == 1000.0 and s.restitution == 1.0 and s.t_end == 1e4
     q = paper.scene_for(4, elastic, "quick")
     assert q.t_end == 2000.0 and q.box < 1000.0
+
+
+def test_reuse_loads_saved_ensembles_instead_of_running(tmp_path, monkeypatch):
+    first = paper.run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True)
+    assert not any(isinstance(v, str) for v in first.values()), first
+    saved = sorted(p.name for p in (tmp_path / "data").glob("*.npz"))
+    assert "fig_3.npz" in saved and "fig_6_Lambda___0.npz" in saved
+
+    import sim.run
+
+    def no_runs(*a, **k):
+        raise AssertionError("reuse ran a simulation")
+    monkeypatch.setattr(sim.run, "run_ensemble", no_runs)
+    again = paper.run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True, reuse=True)
+    assert again == first
+    # without reuse it runs (and here fails: the figure is reported FAILED, not skipped)
+    fresh = paper.run_figures([3], scale="tiny", out=tmp_path / "x", quiet=True)
+    assert isinstance(fresh[3], str) and "reuse ran a simulation" in fresh[3]
+
+
+def test_reuse_ignores_a_file_of_another_scene(tmp_path, monkeypatch):
+    paper.run_figures([3], scale="tiny", out=tmp_path, quiet=True)
+    import sim.run
+    from sim.run import read_result, write_result, load_ensemble
+    path = tmp_path / "data" / "fig_3.npz"
+    ens = load_ensemble(path)
+    ens.scene = ens.scene.replace(t_end=ens.scene.t_end * 2)       # another scene hash
+    write_result(ens, path)
+    assert read_result(path)[1]["scene_hash"] != \
+        paper.scene_for(3, paper.variants(3, "tiny")[0], "tiny").hash()
+    calls = []
+    real = sim.run.run_ensemble
+    monkeypatch.setattr(sim.run, "run_ensemble", lambda *a, **k: calls.append(1) or real(*a, **k))
+    paper.run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
+    assert calls == [1]

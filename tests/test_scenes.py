@@ -6,8 +6,8 @@ import sys
 import numpy as np
 import pytest
 
-from sim.run import (build_system, read_result, run_ensemble, run_scene, sample_times,
-                     write_result)
+from sim.run import (build_system, load_ensemble, read_result, run_ensemble, run_scene,
+                     sample_times, write_result)
 from sim.scene import Scene
 from sim.observables import derived
 
@@ -107,6 +107,26 @@ def test_output_file_is_self_describing(tmp_path):
     assert arrays["snapshot0_positions"].shape[1] == 2
     side = json.loads((tmp_path / "out.json").read_text())
     assert side == meta
+
+
+def test_saved_ensemble_loads_back_with_the_same_numbers(tmp_path):
+    s = Scene(**{**QUICK, "seeds": (4, 5)}, snapshot_times=(100.0,),
+              observables=("radius", "moving", "collisions"))
+    ens = run_ensemble(s, max_workers=2)
+    back = load_ensemble(write_result(ens, tmp_path / "e.npz"))
+    assert back.scene == s and back.scene.hash() == s.hash()
+    for name in ("radius", "moving", "collisions", "N_times_R"):   # raw and derived
+        np.testing.assert_array_equal(back.stack(name), ens.stack(name))
+        np.testing.assert_array_equal(back.mean(name), ens.mean(name))
+        np.testing.assert_array_equal(back.stderr(name), ens.stderr(name))
+    assert back.meta == ens.meta
+    (t0, x0, m0, y0), (t1, x1, m1, y1) = ens.runs[0].snapshots[0], back.runs[0].snapshots[0]
+    assert t0 == t1
+    np.testing.assert_array_equal(x0, x1)
+    np.testing.assert_array_equal(m0, m1)
+    np.testing.assert_array_equal(y0, y1)
+    with pytest.raises(ValueError, match="single run"):
+        load_ensemble(write_result(run_scene(s), tmp_path / "one.npz"))
 
 
 def test_restart_is_bit_identical(tmp_path):
