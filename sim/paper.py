@@ -283,6 +283,13 @@ def figure_2(scale, figdir, data_dir):
             nums[f"{v.label}: late plateau of P (mean over last decade, m v0)"] = _fmt(
                 np.nanmean(p[late]), np.nanstd(p[late]))
             nums[f"{v.label}: P(t_end)/P(max)"] = _fmt(p[-1] / np.nanmax(p))
+            # a plateau has slope 0; the momentum argument turns a slope s into the
+            # radius exponent (1 + s)/3
+            hi = min(tp, t[-1])
+            if hi / t[0] > 30:
+                fit = _fit(t, p, e, ("power",), (hi / 100, hi))[0]
+                nums[f"{v.label}: log-slope of P(t) on [{hi / 100:.3g}, {hi:.3g}] "
+                     "(plateau: 0)"] = _fmt(fit.value("alpha"), fit.stderr("alpha"))
             nums[f"{v.label}: delta-rule share at t_end"] = _fmt(share[-1])
     tp = min(tps) if tps else math.inf
     fig = figures.fig_radial_momentum(curves, tp)
