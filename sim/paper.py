@@ -259,7 +259,7 @@ def figure_1(scale, figdir, data_dir):
 
 def figure_2(scale, figdir, data_dir):
     from . import figures
-    curves, cols, nums, tps = [], {}, {}, []
+    curves, cols, nums, tps, his_tp = [], {}, {}, [], []
     for v in variants(2, scale):
         ens = _run(scene_for(2, v, scale), data_dir / f"fig_2_{_slug(v.label)}")
         t = ens.t
@@ -268,6 +268,7 @@ def figure_2(scale, figdir, data_dir):
         tp = t_periodic(ens)
         if v.changes.get("restitution", 0.1) < 1:
             tps.append(tp)
+        his_tp.append(tp)
         curves.append((v.label, t, p, e, share))
         s = _slug(v.label)
         cols.update({f"t_{s}": t, f"P_{s}": p, f"P_err_{s}": e, f"delta_share_{s}": share})
@@ -291,6 +292,19 @@ def figure_2(scale, figdir, data_dir):
                 nums[f"{v.label}: log-slope of P(t) on [{hi / 100:.3g}, {hi:.3g}] "
                      "(plateau: 0)"] = _fmt(fit.value("alpha"), fit.stderr("alpha"))
             nums[f"{v.label}: delta-rule share at t_end"] = _fmt(share[-1])
+    # the delta -> 0 trend on one window that every inelastic run covers before its
+    # periodic images: equal slopes mean the residual growth is not the delta rule's
+    his = [min(tp_v, c[1][-1]) for c, tp_v in zip(curves, his_tp)]
+    inel = [(c, h) for c, h, v in zip(curves, his, variants(2, scale))
+            if v.changes.get("restitution", 0.1) < 1]
+    if inel:
+        hi = min(h for _, h in inel)
+        lo = hi / 100
+        if lo >= min(c[1][0] for c, _ in inel):
+            for (label, t, p, e, _), _ in inel:
+                fit = _fit(t, p, e, ("power",), (lo, hi))[0]
+                nums[f"{label}: log-slope of P(t) on the common window [{lo:.3g}, {hi:.3g}]"] = \
+                    _fmt(fit.value("alpha"), fit.stderr("alpha"))
     tp = min(tps) if tps else math.inf
     fig = figures.fig_radial_momentum(curves, tp)
     figures.save(fig, figdir / "fig2_radial_momentum")
