@@ -90,14 +90,16 @@ FIGURES = {
     7: ("hopping", "hopping kappa = 0.2", [
         Variant("no hopping, v0 = 1", {"effects": {}}),
         Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}, scales=("quick", "tiny")),
-        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny")),
+        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}),
         Variant("kappa = 0.2, v0 = 2", {"v0": 2.0}, scales=("quick", "tiny")),
-        # paper scale: the per-particle schedule (test a particle after each of its own
-        # collisions, O(1) per collision); the paper's schedule scans every moving
-        # particle each 100 collisions, O(N_moving), unaffordable at L = 1000 (docs/effects.md)
-        *[Variant(f"kappa = 0.2, v0 = {v0:g}, per-particle tests",
-                  {"v0": float(v0), "effects": {"hopping": {"scope": "particle", "every": 1}}},
-                  scales=("paper",)) for v0 in (1, 10, 100)],
+        Variant("kappa = 0.2, v0 = 10", {"v0": 10.0}, scales=("paper",)),
+        Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}, scales=("paper",)),
+        # the same model with another test schedule: each particle after each of its own
+        # collisions (O(1) per collision) instead of all moving particles every 100
+        # collisions; it removes fewer particles and the exponent stays near 0.25
+        Variant("kappa = 0.2, v0 = 10, per-particle tests",
+                {"v0": 10.0, "effects": {"hopping": {"scope": "particle", "every": 1}}},
+                scales=("paper",)),
     ]),
 }
 

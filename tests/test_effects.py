@@ -235,6 +235,34 @@ def test_hopping_removes_and_slows_the_late_growth(scope, every):
     assert ah < ap - 0.01, (ap, ah)
 
 
+def _late_hopping_slope(box, t_end, lo):
+    """Local exponent of R on [lo, t_end] for the paper's hopping model and schedule
+    (kappa = 0.2, all moving particles tested every 100 collisions), v0 = 10, seed 1."""
+    s = Scene(name="hop_paper", box=box, phi=0.2, v0=10.0, restitution=0.1, delta=1e-4,
+              t_end=t_end, n_samples=41, seeds=(1,), observables=("radius", "removed"),
+              effects={"hopping": {"kappa": 0.2, "every": 100, "scope": "system"}})
+    r = run_scene(s)
+    assert r.series["radius"][-1] < 0.4 * box            # not yet near the periodic images
+    return _exponent(r.t, r.series["radius"], lo, t_end), r.series["removed"][-1]
+
+
+def test_hopping_with_the_papers_schedule_falls_well_below_one_third():
+    """The small version of the paper's t^0.18 (L = 400, to 1e5 t_c; the paper-scale
+    run is the slow test below and Fig. 7 in docs/paper.md)."""
+    slope, removed = _late_hopping_slope(400.0, 1e5, 2e4)
+    assert removed > 2000
+    assert slope < 0.24, slope                              # plain: 0.34 here
+
+
+@pytest.mark.slow
+def test_hopping_with_the_papers_schedule_reaches_the_papers_exponent():
+    """L = 1000, v0 = 10, to 1e6 t_c (about 30 s): the local exponent over the last
+    decade is the paper's 0.18 or below (measured 0.16-0.17, docs/effects.md)."""
+    slope, removed = _late_hopping_slope(1000.0, 1e6, 1e5)
+    assert removed > 8000
+    assert 0.12 < slope < 0.2, slope
+
+
 def test_hopping_every_50_vs_100_close():
     base = Scene(**HOP).replace(effects={"hopping": {"kappa": 0.2, "every": 100}})
     r100 = run_scene(base)

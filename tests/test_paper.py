@@ -58,16 +58,16 @@ def test_paper_scale_ambient_runs_to_a_fixed_multiple_of_the_crossover():
         assert (s.n_samples - 1) / math.log10(s.t_end) >= 7      # >= 7 samples per decade
 
 
-def test_paper_scale_hopping_uses_large_v0_and_the_per_particle_schedule():
+def test_paper_scale_hopping_uses_the_papers_schedule_and_large_v0():
     vs = paper.variants(7, "paper")
     scenes = [paper.scene_for(7, v, "paper") for v in vs]
     assert "hopping" not in scenes[0].effects              # the no-hopping reference
-    hop = scenes[1:]
-    assert sorted(s.v0 for s in hop) == [1.0, 10.0, 100.0]
-    assert all(s.effects["hopping"]["scope"] == "particle" and s.box == 1000.0 for s in hop)
-    assert all(s.effects["hopping"]["scope"] == "system"
-               for s in (paper.scene_for(7, v, "quick") for v in paper.variants(7, "quick"))
-               if "hopping" in s.effects)
+    system = [s for s in scenes[1:] if s.effects["hopping"]["scope"] == "system"]
+    assert sorted(s.v0 for s in system) == [1.0, 10.0, 100.0]
+    assert all(s.effects["hopping"]["every"] == 100 and s.effects["hopping"]["kappa"] == 0.2
+               and s.box == 1000.0 for s in system)
+    other = [s for s in scenes[1:] if s.effects["hopping"]["scope"] == "particle"]
+    assert len(other) == 1 and other[0].v0 == 10.0          # the schedule comparison
 
 
 def test_quick_scenes_are_small():
