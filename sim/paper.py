@@ -89,11 +89,13 @@ FIGURES = {
                                          "snapshot_times": (1e3, 1e4, 4e4, 2e5)})]),
     7: ("hopping", "hopping kappa = 0.2", [
         Variant("no hopping, v0 = 1", {"effects": {}}),
-        Variant("kappa = 0.2, v0 = 0.5", {"v0": 0.5}, scales=("quick", "tiny")),
-        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}),
-        Variant("kappa = 0.2, v0 = 2", {"v0": 2.0}, scales=("quick", "tiny")),
-        Variant("kappa = 0.2, v0 = 10", {"v0": 10.0}, scales=("paper",)),
-        Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}, scales=("paper",)),
+        # delta is absolute, so v0 enters through delta / v0. At paper scale v0 = 1 with
+        # the paper's schedule was stopped after 8 CPU-min per realisation unfinished:
+        # little is removed, so every test scans ~1e5 moving particles (docs/effects.md)
+        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny")),
+        Variant("kappa = 0.2, v0 = 3", {"v0": 3.0}, scales=("paper",)),
+        Variant("kappa = 0.2, v0 = 10", {"v0": 10.0}),
+        Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}),
         # the same model with another test schedule: each particle after each of its own
         # collisions (O(1) per collision) instead of all moving particles every 100
         # collisions; it removes fewer particles and the exponent stays near 0.25
@@ -168,6 +170,7 @@ def _slug(s):
 # ---- helpers -----------------------------------------------------------------------
 _EXECUTOR = None      # set by run_figures: a concurrent.futures-style executor or None
 _REUSE = False        # set by run_figures: load saved ensembles whose scene hash matches
+_COST = {}            # per figure: one-core simulation seconds, ensembles loaded / run
 
 
 def _run(scene, path, workers=2):
@@ -178,10 +181,19 @@ def _run(scene, path, workers=2):
     if _REUSE and path.exists():
         _, meta = read_result(path)
         if meta.get("scene_hash") == scene.hash() and meta.get("status") == "complete":
-            return load_ensemble(path)
+            ens = load_ensemble(path)
+            _count_cost(ens, "loaded")
+            return ens
     ens = run_ensemble(scene, executor=_EXECUTOR, max_workers=workers)
     write_result(ens, path)
+    _count_cost(ens, "run")
     return ens
+
+
+def _count_cost(ens, how):
+    _COST["one_core_s"] = _COST.get("one_core_s", 0.0) + sum(
+        float(r.meta.get("wall_time_s", 0.0)) for r in ens.runs)
+    _COST[how] = _COST.get(how, 0) + 1
 
 
 def t_periodic(ens) -> float:
@@ -529,6 +541,15 @@ def figure_7(scale, figdir, data_dir):
         fit = _fit(t, R, e, ("power",), (lo, hi))[0]
         nums[f"{v.label}: late exponent on [{lo:.3g}, {hi:.3g}] (paper 0.18 with hopping)"] = \
             _fmt(fit.value("alpha"), fit.stderr("alpha"))
+        if hi / 10 > t[0]:
+            last = _fit(t, R, e, ("power",), (hi / 10, hi))[0]
+            nums[f"{v.label}: exponent over the last decade [{hi / 10:.3g}, {hi:.3g}]"] = \
+                _fmt(last.value("alpha"), last.stderr("alpha"))
+        if "removed" in ens.scene.observables:
+            removed = ens.mean("removed")
+            nums[f"{v.label}: particles removed by t = {t[-1]:.3g} (mean over seeds)"] = \
+                f"{removed[-1]:.0f}"
+            cols[f"removed_{s}"] = removed
     tp = min(tps)
     fig = figures.fig_hopping(curves, tp)
     figures.save(fig, figdir / "fig7_hopping")
@@ -580,27 +601,29 @@ def _run_figures(figures, scale, out, quiet, stream):
     data_dir = out / "data"
     figdir.mkdir(parents=True, exist_ok=True)
     figures = sorted(set(figures or FIGURES))
-    results, walls = {}, {}
+    results, walls, costs = {}, {}, {}
     t_all = time.perf_counter()
     for n in figures:
         if n not in _FUNCS:
             raise ValueError(f"no figure {n}; figures are {sorted(FIGURES)}")
+        _COST.clear()
         t0 = time.perf_counter()
         try:
             results[n] = _FUNCS[n](scale, figdir, data_dir)
         except Exception as exc:  # noqa: BLE001 - one failed figure does not stop the rest
             results[n] = f"FAILED: {type(exc).__name__}: {exc}"
         walls[n] = time.perf_counter() - t0
+        costs[n] = dict(_COST)
         if not quiet:
             st = "failed" if isinstance(results[n], str) else "done"
             print(f"[paper] figure {n} ({FIGURES[n][1]}, {scale}): {st} in {walls[n]:.1f} s",
                   file=stream, flush=True)
     total = time.perf_counter() - t_all
-    write_report(out / "report.md", results, walls, scale, total)
+    write_report(out / "report.md", results, walls, scale, total, costs)
     return results
 
 
-def write_report(path, results, walls, scale, total):
+def write_report(path, results, walls, scale, total, costs=None):
     buf = io.StringIO()
     w = buf.write
     w(f"# Paper figures from simulation ({scale} scale)\n\n")
@@ -617,8 +640,15 @@ def write_report(path, results, walls, scale, total):
     for n in sorted(results):
         name, title, variants = FIGURES[n]
         w(f"## Figure {n}: {title}\n\n")
+        c = (costs or {}).get(n, {})
+        cost = ""
+        if c.get("one_core_s"):
+            cost = f"; simulation {c['one_core_s']:.0f} one-core s"
+            if c.get("loaded"):
+                cost += (f" ({c['loaded']} of {c['loaded'] + c.get('run', 0)} ensembles "
+                         "loaded from saved data, their cost as recorded when they ran)")
         w(f"Files: figures/fig{n}_{name if n != 5 else 'bundled_synthetic'}.png/.pdf/.csv; "
-          f"wall {walls[n]:.1f} s; scale {scale}.\n\n")
+          f"wall {walls[n]:.1f} s{cost}; scale {scale}.\n\n")
         w(f"Paper: {CLAIMS[n]}.\n\n")
         r = results[n]
         if isinstance(r, str):

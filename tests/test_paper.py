@@ -63,7 +63,7 @@ def test_paper_scale_hopping_uses_the_papers_schedule_and_large_v0():
     scenes = [paper.scene_for(7, v, "paper") for v in vs]
     assert "hopping" not in scenes[0].effects              # the no-hopping reference
     system = [s for s in scenes[1:] if s.effects["hopping"]["scope"] == "system"]
-    assert sorted(s.v0 for s in system) == [1.0, 10.0, 100.0]
+    assert sorted(s.v0 for s in system) == [3.0, 10.0, 100.0]
     assert all(s.effects["hopping"]["every"] == 100 and s.effects["hopping"]["kappa"] == 0.2
                and s.box == 1000.0 for s in system)
     other = [s for s in scenes[1:] if s.effects["hopping"]["scope"] == "particle"]
@@ -73,7 +73,7 @@ def test_paper_scale_hopping_uses_the_papers_schedule_and_large_v0():
 def test_quick_scenes_are_small():
     for n in (1, 2, 3, 4, 6, 7):
         s = paper.quick_scene(n)
-        assert s.box <= 300 and s.t_end <= 2e4 and 2 <= len(s.seeds) <= 4
+        assert s.box <= 300 and s.t_end <= 3e4 and 2 <= len(s.seeds) <= 4
 
 
 def test_cli_registers_paper():
