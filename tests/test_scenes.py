@@ -238,18 +238,24 @@ def test_ctrl_c_leaves_a_valid_partial_file(tmp_path):
     p = tmp_path / "long.toml"
     s.save(p)
     out = tmp_path / "long.npz"
+    # a user's shell starts the command with the default SIGINT disposition; a test
+    # process may have inherited SIGINT ignored (a library in the suite can leave it so,
+    # seen once in CI: the child then ignored the signal and ran to the end), and Python
+    # installs its KeyboardInterrupt handler only when SIGINT is not ignored at start-up
     proc = subprocess.Popen([sys.executable, "-m", "shock_cli", "simulate", str(p), "-o",
                              str(out), "--checkpoint", str(tmp_path / "ck.npz"),
                              "--checkpoint-every", "0.2", "-q"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = _time.time() + 300
     while not (tmp_path / "ck.npz").exists():   # the run is under way
         assert _time.time() < deadline and proc.poll() is None
         _time.sleep(0.1)
     _time.sleep(0.5)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    assert proc.returncode == 130, (err, signal.getsignal(signal.SIGINT))
     arrays, meta = read_result(out)
     assert meta["status"] == "interrupted"
     assert 0 < len(arrays["t"]) < 60 and arrays["radius_mean"].shape == arrays["t"].shape
