@@ -238,15 +238,19 @@ def test_ctrl_c_leaves_a_valid_partial_file(tmp_path):
     p = tmp_path / "long.toml"
     s.save(p)
     out = tmp_path / "long.npz"
-    # a user's shell starts the command with the default SIGINT disposition; a test
-    # process may have inherited SIGINT ignored (a library in the suite can leave it so,
-    # seen once in CI: the child then ignored the signal and ran to the end), and Python
+    # a user's shell starts the command with SIGINT at its default and unblocked; the
+    # test process need not (once in CI the child ignored the signal and ran to the
+    # end): a child inherits an ignored disposition and a blocked mask, and Python
     # installs its KeyboardInterrupt handler only when SIGINT is not ignored at start-up
+    def default_sigint():
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
     proc = subprocess.Popen([sys.executable, "-m", "shock_cli", "simulate", str(p), "-o",
                              str(out), "--checkpoint", str(tmp_path / "ck.npz"),
                              "--checkpoint-every", "0.2", "-q"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            preexec_fn=default_sigint)
     deadline = _time.time() + 300
     while not (tmp_path / "ck.npz").exists():   # the run is under way
         assert _time.time() < deadline and proc.poll() is None
