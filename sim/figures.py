@@ -71,8 +71,10 @@ def fig_snapshots(snaps, box, front_ratio):
     return fig
 
 
-def fig_radial_momentum(curves, t_periodic):
-    """curves: list of (label, t, P, P_err, delta_share)."""
+def fig_radial_momentum(curves, t_periodic, curve_periodic=None):
+    """curves: list of (label, t, P, P_err, delta_share). t_periodic: shaded from there.
+    curve_periodic: optional per-curve times from which that curve's own front nears
+    its periodic images; the curve is marked with an x there."""
     fig, axes = new_figure(2, 1, figsize=(5, 6.5), sharex=True,
                            gridspec_kw={"height_ratios": [2.2, 1]})
     ax, ax2 = axes[:, 0]
@@ -80,6 +82,11 @@ def fig_radial_momentum(curves, t_periodic):
         ok = p > 0
         ax.errorbar(t[ok], p[ok], yerr=e[ok] if e is not None else None, fmt="o-", ms=2.5,
                     lw=1, color=_C[i], label=label, capsize=0, elinewidth=0.6)
+        tp = None if curve_periodic is None else curve_periodic[i]
+        if tp is not None and np.isfinite(tp) and tp <= t[-1]:
+            j = int(np.searchsorted(t, tp))
+            if p[j] > 0:
+                ax.plot([t[j]], [p[j]], "x", ms=8, mew=1.5, color=_C[i], zorder=5)
         if share is not None:
             ax2.plot(t, share, "o-", ms=2.5, lw=1, color=_C[i], label=label)
     ax.set_xscale("log")
@@ -96,6 +103,9 @@ def fig_radial_momentum(curves, t_periodic):
     ax2.set_ylabel("delta-rule share")
     for a in (ax, ax2):
         shade_periodic(a, t_periodic, label=a is ax)
+    if curve_periodic is not None:
+        ax.text(0.99, 0.07, "x: that run's front passes 0.4 box", transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=6, color="darkorange")
     return fig
 
 

@@ -320,7 +320,7 @@ def figure_2(scale, figdir, data_dir):
                 nums[f"{label}: log-slope of P(t) on the common window [{lo:.3g}, {hi:.3g}]"] = \
                     _fmt(fit.value("alpha"), fit.stderr("alpha"))
     tp = min(tps) if tps else math.inf
-    fig = figures.fig_radial_momentum(curves, tp)
+    fig = figures.fig_radial_momentum(curves, tp, his_tp)
     figures.save(fig, figdir / "fig2_radial_momentum")
     _write_csv(figdir / "fig2_radial_momentum.csv", cols, "radial momentum (m v0) vs t (t_c)")
     nums["periodic"] = _periodic_text(tp)
