@@ -46,6 +46,15 @@ def _guide(ax, t, y0, t0, slope, label, color="k", ls="--"):
     ax.plot(t, y0 * (t / t0) ** slope, ls=ls, color=color, lw=1.0, label=label)
 
 
+def _loglog(ax, xlabel, ylabel, **legend_kw):
+    """Log-log axes with their labels and the figures' legend style."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7, frameon=False, **legend_kw)
+
+
 def fig_snapshots(snaps, box, front_ratio):
     """snaps: list of (t, positions, moving); front_ratio: R_front/box per snapshot."""
     n = len(snaps)
@@ -121,11 +130,7 @@ def fig_radius_bck(t, R, err, bck_t, bck_R, t_fit_max, late, t_periodic):
     if late is not None:
         ax.plot(late[0], late[1], "-", color="C2", lw=2, alpha=0.7, label=late[2])
     ax.axvspan(t[0], t_fit_max, color="0.92", lw=0, zorder=0)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("t / t_c")
-    ax.set_ylabel("R (diameters)")
-    ax.legend(fontsize=7, frameon=False, loc="upper left")
+    _loglog(ax, "t / t_c", "R (diameters)", loc="upper left")
     shade_periodic(ax, t_periodic)
     return fig
 
@@ -164,12 +169,8 @@ def fig_bundled(curves):
     k = len(big[1]) // 2
     _guide(ax, tt[tt > big[1][k] / 3], big[2][k] * 1.08, big[1][k], 0.18, "t^0.18",
            color="r", ls="-")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("t / t_s")
-    ax.set_ylabel("R / R_s")
+    _loglog(ax, "t / t_s", "R / R_s")
     ax.set_title("SYNTHETIC experiment-like data (not the BCK measurements)", fontsize=8)
-    ax.legend(fontsize=7, frameon=False)
     return fig
 
 
@@ -186,11 +187,7 @@ def fig_ambient(curves, collapse, t_periodic, crossover=None):
     t0 = curves[0][1]
     k = len(t0) // 3
     _guide(ax, t0, curves[0][2][k], t0[k], 1 / 3, "t^(1/3)", color="r", ls="-")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("t / t_c")
-    ax.set_ylabel("R of the I cloud (diameters)")
-    ax.legend(fontsize=7, frameon=False)
+    _loglog(ax, "t / t_c", "R of the I cloud (diameters)")
     shade_periodic(ax, t_periodic)
     for i, (lam, t, R) in enumerate(curves):
         if lam > 0:
@@ -198,12 +195,8 @@ def fig_ambient(curves, collapse, t_periodic, crossover=None):
                      color=_C[i % len(_C)], label=f"Lambda = {lam:.4g}")
     if collapse is not None:
         ax2.plot(collapse[0], collapse[1], "k-", lw=1, label="fitted f(x)")
-    ax2.set_xscale("log")
-    ax2.set_yscale("log")
-    ax2.set_xlabel("t Lambda^(3/2)")
-    ax2.set_ylabel("R t^(-1/3)")
+    _loglog(ax2, "t Lambda^(3/2)", "R t^(-1/3)")
     ax2.set_title("collapse R = t^(1/3) f(t Lambda^(3/2))", fontsize=8)
-    ax2.legend(fontsize=7, frameon=False)
     if crossover is not None:
         ax3 = axes[0][2]
         lam, tx, err = (np.asarray(a, float) for a in crossover)
@@ -214,11 +207,7 @@ def fig_ambient(curves, collapse, t_periodic, crossover=None):
             j = int(np.flatnonzero(ok)[ok.sum() // 2])
             ll = np.geomspace(lam[ok].min(), lam[ok].max(), 20)
             ax3.plot(ll, tx[j] * (ll / lam[j]) ** -1.5, "r-", lw=1, label="Lambda^(-3/2)")
-        ax3.set_xscale("log")
-        ax3.set_yscale("log")
-        ax3.set_xlabel("Lambda")
-        ax3.set_ylabel("crossover time t_x / t_c")
-        ax3.legend(fontsize=7, frameon=False)
+        _loglog(ax3, "Lambda", "crossover time t_x / t_c")
     return fig
 
 
@@ -234,10 +223,6 @@ def fig_hopping(curves, t_periodic):
     _guide(ax, t, R[k] * 1.3, t[k], 1 / 3, "t^(1/3)", color="r", ls="-")
     k = 3 * len(t) // 4
     _guide(ax, t[len(t) // 3:], R[k] * 0.8, t[k], 0.18, "t^0.18", color="k", ls="-")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("t / t_c")
-    ax.set_ylabel("R (diameters)")
-    ax.legend(fontsize=7, frameon=False)
+    _loglog(ax, "t / t_c", "R (diameters)")
     shade_periodic(ax, t_periodic)
     return fig

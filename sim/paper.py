@@ -220,6 +220,16 @@ def _write_csv(path, columns: dict, comment=""):
     return path
 
 
+def _write_snapshots_csv(path, snaps, flag, comment):
+    """One row per particle per snapshot: t, x, y and a 0/1 column `flag`; snaps is a
+    list of (t, positions, flags)."""
+    cols = {"t": np.concatenate([np.full(len(x), t) for t, x, _ in snaps]),
+            "x": np.concatenate([x[:, 0] for _, x, _ in snaps]),
+            "y": np.concatenate([x[:, 1] for _, x, _ in snaps]),
+            flag: np.concatenate([f.astype(float) for _, _, f in snaps])}
+    return _write_csv(path, cols, comment)
+
+
 def _fmt(v, e=None, p=3):
     if v is None or not np.isfinite(v):
         return "n/a"
@@ -256,12 +266,8 @@ def figure_1(scale, figdir, data_dir):
     ratio = [rf.get(t, np.nan) / box for (t, _, _) in snaps]
     fig = figures.fig_snapshots(snaps, box, ratio)
     figures.save(fig, figdir / "fig1_snapshots")
-    rows = {"t": [], "x": [], "y": [], "moving": []}
-    for t, x, mv in snaps:
-        rows["t"].append(np.full(len(x), t)); rows["x"].append(x[:, 0])
-        rows["y"].append(x[:, 1]); rows["moving"].append(mv.astype(float))
-    _write_csv(figdir / "fig1_snapshots.csv", {k: np.concatenate(v) for k, v in rows.items()},
-               f"snapshots of seed {ens.scene.seeds[0]}, box {box}; moving 1 = red")
+    _write_snapshots_csv(figdir / "fig1_snapshots.csv", snaps, "moving",
+                         f"snapshots of seed {ens.scene.seeds[0]}, box {box}; moving 1 = red")
     near = [f"{t:g}" for (t, _, _), q in zip(snaps, ratio) if q > PERIODIC_FRACTION]
     moving = [int(mv.sum()) for _, _, mv in snaps]
     return {"snapshot times": ", ".join(f"{t:g}" for t, _, _ in snaps),
@@ -273,24 +279,23 @@ def figure_1(scale, figdir, data_dir):
 
 def figure_2(scale, figdir, data_dir):
     from . import figures
-    curves, cols, nums, tps, his_tp = [], {}, {}, [], []
+    curves, cols, nums, periodic, inelastic = [], {}, {}, [], []
     for v in variants(2, scale):
         ens = _run(scene_for(2, v, scale), data_dir / f"fig_2_{_slug(v.label)}")
         t = ens.t
         p, e = ens.mean("radial_momentum"), ens.stderr("radial_momentum")
         share = ens.mean("delta_share")
         tp = t_periodic(ens)
-        if v.changes.get("restitution", 0.1) < 1:
-            tps.append(tp)
-        his_tp.append(tp)
+        hi = min(tp, t[-1])       # the end of the run, or its periodic images if earlier
+        periodic.append(tp)
+        inelastic.append(v.changes.get("restitution", 0.1) < 1)
         curves.append((v.label, t, p, e, share))
         s = _slug(v.label)
         cols.update({f"t_{s}": t, f"P_{s}": p, f"P_err_{s}": e, f"delta_share_{s}": share})
         late = (t >= t[-1] / 10) & (t < tp)
         if not late.any():
             late = t >= t[-1] / 10
-        if v.changes.get("restitution", 0.1) >= 1:
-            hi = min(tp, t[-1])   # before the elastic front meets its periodic images
+        if not inelastic[-1]:
             fit = _fit(t, p, e, ("power",), (max(t[0], hi / 30), hi))[0]
             nums[f"{v.label}: exponent of P(t) before periodic images (paper 1/2)"] = _fmt(
                 fit.value("alpha"), fit.stderr("alpha"))
@@ -300,7 +305,6 @@ def figure_2(scale, figdir, data_dir):
             nums[f"{v.label}: P(t_end)/P(max)"] = _fmt(p[-1] / np.nanmax(p))
             # a plateau has slope 0; the momentum argument turns a slope s into the
             # radius exponent (1 + s)/3
-            hi = min(tp, t[-1])
             if hi / t[0] > 30:
                 fit = _fit(t, p, e, ("power",), (hi / 100, hi))[0]
                 nums[f"{v.label}: log-slope of P(t) on [{hi / 100:.3g}, {hi:.3g}] "
@@ -308,19 +312,17 @@ def figure_2(scale, figdir, data_dir):
             nums[f"{v.label}: delta-rule share at t_end"] = _fmt(share[-1])
     # the delta -> 0 trend on one window that every inelastic run covers before its
     # periodic images: equal slopes mean the residual growth is not the delta rule's
-    his = [min(tp_v, c[1][-1]) for c, tp_v in zip(curves, his_tp)]
-    inel = [(c, h) for c, h, v in zip(curves, his, variants(2, scale))
-            if v.changes.get("restitution", 0.1) < 1]
+    inel = [(c, tp) for c, tp, ok in zip(curves, periodic, inelastic) if ok]
     if inel:
-        hi = min(h for _, h in inel)
+        hi = min(min(tp, c[1][-1]) for c, tp in inel)
         lo = hi / 100
         if lo >= min(c[1][0] for c, _ in inel):
             for (label, t, p, e, _), _ in inel:
                 fit = _fit(t, p, e, ("power",), (lo, hi))[0]
                 nums[f"{label}: log-slope of P(t) on the common window [{lo:.3g}, {hi:.3g}]"] = \
                     _fmt(fit.value("alpha"), fit.stderr("alpha"))
-    tp = min(tps) if tps else math.inf
-    fig = figures.fig_radial_momentum(curves, tp, his_tp)
+    tp = min((tp for _, tp in inel), default=math.inf)
+    fig = figures.fig_radial_momentum(curves, tp, periodic)
     figures.save(fig, figdir / "fig2_radial_momentum")
     _write_csv(figdir / "fig2_radial_momentum.csv", cols, "radial momentum (m v0) vs t (t_c)")
     nums["periodic"] = _periodic_text(tp)
@@ -465,18 +467,14 @@ def figure_6(scale, figdir, data_dir):
         nums["slope of ln t_x vs ln Lambda (paper -3/2)"] = _fmt(b, be)
         cols.update({"crossover_Lambda": lams, "crossover_t_x": txs, "crossover_t_x_err": txe})
     crossover = (np.array(lams), np.array(txs), np.array(txe)) if lams else None
-    if len(hot) >= 2:
-        late = [(lam, t[t >= 3.0], R[t >= 3.0]) for lam, t, R in hot]
-        try:
-            a, sp = fitting.best_collapse_exponent(late)
-            nums["collapse exponent a minimising the spread of ln(R t^-1/3) at common "
-                 "t Lambda^a (paper 3/2)"] = f"{a:.3f} (spread {sp:.3g}; at a = 1.5: " \
-                f"{fitting.collapse_spread(1.5, late):.3g}; no rescaling, a = 0: " \
-                f"{fitting.collapse_spread(0.0, late):.3g})"
-        except ValueError as exc:
-            nums["collapse exponent"] = f"n/a ({exc})"
     coll = None
     if len(hot) >= 2:
+        late = [(lam, t[t >= 3.0], R[t >= 3.0]) for lam, t, R in hot]
+        a, sp = fitting.best_collapse_exponent(late)
+        nums["collapse exponent a minimising the spread of ln(R t^-1/3) at common "
+             "t Lambda^a (paper 3/2)"] = f"{a:.3f} (spread {sp:.3g}; at a = 1.5: " \
+            f"{fitting.collapse_spread(1.5, late):.3g}; no rescaling, a = 0: " \
+            f"{fitting.collapse_spread(0.0, late):.3g})"
         try:
             cl = fitting.collapse_curves([(t, R, None, lam) for lam, t, R in hot],
                                          window=(3.0, max(c[1][-1] for c in hot)))
@@ -512,13 +510,8 @@ def figure_8(scale, figdir, data_dir):
     ratio = [ri.get(t, np.nan) / box for (t, _, _) in snaps]
     fig = figures.fig_snapshots(snaps, box, ratio)
     figures.save(fig, figdir / "fig8_ambient_snapshots")
-    rows = {"t": [], "x": [], "y": [], "type_I": []}
-    for t, x, isI in snaps:
-        rows["t"].append(np.full(len(x), t)); rows["x"].append(x[:, 0])
-        rows["y"].append(x[:, 1]); rows["type_I"].append(isI.astype(float))
-    _write_csv(figdir / "fig8_ambient_snapshots.csv",
-               {k: np.concatenate(v) for k, v in rows.items()},
-               f"snapshots of seed {sc.seeds[0]}, box {box}, Lambda {lam:g}; type_I 1 = red")
+    _write_snapshots_csv(figdir / "fig8_ambient_snapshots.csv", snaps, "type_I",
+                         f"snapshots of seed {sc.seeds[0]}, box {box}, Lambda {lam:g}; type_I 1 = red")
     t_x = lam ** -1.5
     return {"Lambda": f"{lam:g} (crossover expected near t ~ Lambda^-3/2 = {t_x:.3g} t_c)",
             "snapshot times": ", ".join(f"{t:g}" for t, _, _ in snaps),
