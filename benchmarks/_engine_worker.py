@@ -123,20 +123,26 @@ def run_shock(spec):
 
 
 def run_ambient(spec):
-    """A paper-scale ambient variant through the scene machinery (this tree only)."""
+    """A paper-scale ambient variant through the scene machinery (this tree only): every
+    particle moves from the start, so after a warm-up of 20 t_c a window of about
+    spec["collisions"] collisions measures the cost per collision of the whole run."""
     from sim import Scene, build_system
     lam = spec["lam"]
     sc = Scene(name="amb", box=spec["box"], t_end=spec["t_end"], seeds=(1,),
                effects={"ambient": {"lam": lam}}, observables=("collisions",))
     sy = build_system(sc, 1)
     e = sy.engine
+    t_warm = 20.0
+    e.run_until(t_warm * sy.t_c)
+    per_tc = e.counter("collisions") / t_warm
+    t_win = min(spec["t_end"] - t_warm, spec["collisions"] / per_tc)
     c0 = counters(e)
     t0 = time.perf_counter()
-    e.run_until(spec["t_end"] * sy.t_c)
+    e.run_until((t_warm + t_win) * sy.t_c)
     wall = time.perf_counter() - t0
     c1 = counters(e)
     return {"wall_s": wall, **{k: c1[k] - c0[k] for k in COUNTERS}, "n": e.n,
-            "moving": e.counter("moving")}
+            "moving": e.counter("moving"), "t_window": [t_warm, t_warm + t_win]}
 
 
 if __name__ == "__main__":

@@ -19,8 +19,8 @@ core, alternating between the engines, so load and cache state hit them alike:
   1e6 t_c, decade by decade, this tree against the baseline;
 * order: the same scene with the particles given in a random order (this tree orders
   them itself) against the Morton-ordered input;
-* ambient: a paper-scale ambient variant (Lambda = 1/800, to 5 Lambda^-3/2 t_c: every
-  particle moves) against the elastic gas of the same N;
+* ambient: a paper-scale ambient variant (Lambda = 1/800, L = 1000: every particle moves;
+  a window of 2e7 collisions after 20 t_c) against the elastic gas of the same N;
 * big: the shock at L = 3000 (2.3 M disks) to 1e7 t_c: its cost per collision in its
   last decade against the L = 1000 scene's last decade (minutes).
 
@@ -209,13 +209,17 @@ def case_order(args, out):
 def case_ambient(args, out):
     lam = 1.0 / 800
     t_end = (1e4 if args.quick else float(f"{5.0 * lam ** -1.5:.3g}"))
-    a = worker({"case": "ambient", "box": 1000.0, "lam": lam, "t_end": t_end})
-    g = worker({"case": "gas", "n": a["n"], "collisions": min(a["collisions"], 4e6)})
+    coll = 4e6 if args.quick else 2e7
+    a = worker({"case": "ambient", "box": 1000.0, "lam": lam, "t_end": t_end,
+                "collisions": coll})
+    g = worker({"case": "gas", "n": a["n"], "collisions": coll})
     out["ambient"] = {"ambient": a, "gas": g}
     ca = a["wall_s"] / a["collisions"]
     cg = g["wall_s"] / g["collisions"]
-    return (f"Ambient Lambda = 1/800, L = 1000 ({a['n']} disks, all moving) to {t_end:.3g} "
-            f"t_c: {rate(a):.3f} M coll/s; elastic gas of the same N: {rate(g):.3f} M coll/s; "
+    w0, w1 = a["t_window"]
+    return (f"Ambient Lambda = 1/800, L = 1000 ({a['n']} disks, all moving; the scene runs "
+            f"to {t_end:.3g} t_c, measured on [{w0:.3g}, {w1:.3g}] t_c, "
+            f"{a['collisions']:.3g} collisions): {rate(a):.3f} M coll/s; elastic gas of the same N: {rate(g):.3f} M coll/s; "
             f"cost per collision ambient / gas: {ca / cg:.2f}.")
 
 
@@ -278,7 +282,8 @@ def main(argv=None) -> int:
     for name in args.cases.split(","):
         t0 = time.perf_counter()
         text = CASES[name](args, out)
-        lines += [f"### {name} ({time.perf_counter() - t0:.0f} s)", "", text, ""]
+        lines += [f"### {name} ({time.perf_counter() - t0:.0f} s; load average after it "
+                  f"{os.getloadavg()[0]:.2f})", "", text, ""]
         print("\n".join(lines[-4:]), flush=True)
     if args.out:
         Path(args.out).write_text("\n".join(lines) + "\n")
