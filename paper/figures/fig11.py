@@ -12,6 +12,9 @@ from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
 LONG = {"box": 2000.0, "t_end": 1e8, "seeds": (1, 2, 3, 4), "n_samples": 65}
+# the paper's schedule scans every moving particle each 100 collisions: ~25 one-core
+# minutes a seed to 1e8 t_c (against ~5 for the per-particle one), so 2 seeds
+LONG_PAPER = {**LONG, "seeds": (1, 2)}
 
 
 class HoppingLongFigure(Figure):
@@ -25,10 +28,10 @@ class HoppingLongFigure(Figure):
              "decades, and what each test schedule removes")
     scene = "hop_long"
     variants = (
-        Variant("paper's schedule, v0 = 10", paper=LONG),
+        Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
         Variant("per-particle schedule, v0 = 10",
                 {"effects": {"hopping": {"scope": "particle", "every": 1}}}, paper=LONG),
-        Variant("paper's schedule, v0 = 100", {"v0": 100.0}, paper=LONG,
+        Variant("paper's schedule, v0 = 100", {"v0": 100.0}, paper=LONG_PAPER,
                 scales=("paper",)),
     )
 
