@@ -12,7 +12,9 @@ Conventions used by every public function
 Modules: :mod:`theory.bck` (F_d and its inverse), :mod:`theory.asymptotics`
 (Eqs. radius_largetime / radius_shorttime), :mod:`theory.series` (their sympy
 derivation), :mod:`theory.scales` (t0, R0, E), :mod:`theory.sticky` (exact 1D r = 0),
-:mod:`theory.scaling` (power laws in d), :mod:`theory.cli` (``shock theory ...``).
+:mod:`theory.scaling` (power laws in d), :mod:`theory.sedov` (the elastic blast as
+hydrodynamics: Sedov with the hard-disk / hard-sphere equation of state; scalar
+arguments, ``InputError``), :mod:`theory.cli` (``shock theory ...``).
 """
 from .asymptotics import (
     LARGE_TIME_MAX_ORDER,
@@ -41,6 +43,7 @@ from .scaling import (
     sedov_exponent,
     sedov_radius,
 )
+from .sedov import BlastProfile, blast_prefactor, blast_profile, max_packing_fraction
 from .sticky import (
     sticky_1d_collision_time,
     sticky_1d_collisions,
@@ -63,4 +66,5 @@ __all__ = [
     "radial_momentum_exponent", "sedov_exponent", "rim_speed_exponent",
     "crossover_time_exponent", "radial_momentum_radius", "sedov_radius",
     "radial_momentum_invariant", "ambient_crossover_time", "ambient_scaling_variables",
+    "BlastProfile", "blast_prefactor", "blast_profile", "max_packing_fraction",
 ]

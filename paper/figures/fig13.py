@@ -2,21 +2,23 @@
 scaling (Taylor - von Neumann - Sedov; Antal, Krapivsky & Redner, PRE 78, 030301,
 2008): R = xi (E t^2 / rho)^(1/(d+2)), moving particles ~ t^(2d/(d+2)), collisions ~
 t^(2(d+1)/(d+2)); E the injected kinetic energy (2 in 2D, 3 in 3D: 2d particles at
-v0 = 1), rho = m n. The prefactor of the front against a hydrodynamic estimate (the
-self-similar Euler solution with the hard-disk virial equation of state, our own
-calculation, not a published number: xi = 1.58 in 2D at area fraction 0.2), and the
-radial profiles of density, velocity and temperature."""
+v0 = 1), rho = m n. The prefactor of the front against a hydrodynamic estimate in both
+dimensions (:func:`theory.sedov.blast_prefactor` at the scene's packing fraction: the
+self-similar Euler solution with the Henderson (disks) / Carnahan-Starling (spheres)
+equation of state, our own calculation, not a published number: xi = 1.583 in 2D and
+1.505 in 3D at packing fraction 0.2), and the radial profiles of density, velocity and
+temperature."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
+from theory.sedov import blast_prefactor
+
 from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, T_LABEL, axes_for
 from . import _late
-
-XI_HYDRO_2D = 1.58
 
 
 def exact(d):
@@ -52,6 +54,7 @@ class ElasticBlastFigure(Figure):
             lab = (f"{v.label} (L = {scene.box:g}, {len(ens.runs)} runs, clean to "
                    f"{t_end:.2g} t_c)")
             ex = exact(d)
+            xi_hydro = blast_prefactor(d, scene.phi)
             for obs in ("radius", "radius_front", "moving", "collisions"):
                 sl = _late.exponents(ens, obs, 10.0, t_end)
                 arrays.update(_late.pack(f"{obs}_{k}", sl))
@@ -78,9 +81,9 @@ class ElasticBlastFigure(Figure):
                 se = lambda a: a.std(ddof=1) / math.sqrt(len(a)) if len(a) > 1 else np.nan  # noqa: E731
                 txt = (f"front {fmt(xf.mean(), se(xf))}, mean radius {fmt(xm.mean(), se(xm))}"
                        f" (t in [30, {t_end:.2g}] t_c)")
-                if d == 2:
-                    txt += (f"; hydrodynamic estimate for the shock {XI_HYDRO_2D} (our "
-                            f"calculation): front / estimate = {xf.mean() / XI_HYDRO_2D:.3f}")
+                txt += (f"; hydrodynamic estimate for the shock {xi_hydro:.4f} (our "
+                        f"calculation, phi = {scene.phi:g}): front / estimate = "
+                        f"{xf.mean() / xi_hydro:.3f}")
                 numbers[f"{lab}: prefactor xi of R = xi (E t^2 / rho)^(1/(d+2))"] = txt
             # profiles at the last clean sample
             j = int(np.searchsorted(ens.t, t_end, side="right")) - 1
@@ -92,7 +95,7 @@ class ElasticBlastFigure(Figure):
                 f"{prof[0][peak]:.2f} at {(peak + 0.5) * 1.6 / prof.shape[1]:.2f}; "
                 f"{prof[0][0]:.3f}")
             curves.append({"label": v.label, "key": k, "dim": d, "t_clean": t_end,
-                           "t_profile": float(ens.t[j])})
+                           "t_profile": float(ens.t[j]), "xi_hydro": xi_hydro})
         info = {"curves": curves, "csv_comment": "elastic blast: local exponents per half "
                 "decade, prefactor xi, profiles (density/n0, u_r, T) in r/R_front"}
         return FigureData(self.number, ctx.scale, arrays, numbers, info, {}, {})
@@ -126,7 +129,9 @@ class ElasticBlastFigure(Figure):
             Tn = prof[2] / max(np.max(prof[2]), 1e-300)
             ax3.plot(x, u, "--", color=COLORS[i], label=r"$u_r$ / max")
             ax3.plot(x, Tn, ":", color=COLORS[i], label="T / max")
-        ax2.axhline(XI_HYDRO_2D, color="k", lw=0.8, ls="-.", label="hydrodynamic 2D (ours)")
+            if c.get("xi_hydro") is not None:      # absent in data saved before it was added
+                ax2.axhline(c["xi_hydro"], color=COLORS[i], lw=0.8, ls="-.",
+                            label=f"{c['label']}: hydrodynamic (ours)")
         ax1.set_xscale("log")
         ax1.set_xlabel(T_LABEL)
         ax1.set_ylabel("local exponent (lines: exact)")
