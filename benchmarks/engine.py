@@ -196,14 +196,28 @@ def case_paper(args, out):
 
 
 def case_order(args, out):
+    """Morton-ordered against randomly ordered input, alternating, best of --repeats each:
+    the engine orders the particles itself, so both runs compute the same trajectory and
+    any difference is the machine's (identical runs here differ by up to 20 %)."""
     t_end = 1e5 if args.quick else 1e6
-    a = worker({"case": "shock", "box": 1000.0, "t_end": t_end, "fingerprint": True})
-    b = worker({"case": "shock", "box": 1000.0, "t_end": t_end, "shuffle": True})
-    out["order"] = {"morton": a, "random": b}
-    same = a["collisions"] == b["collisions"] and a["positions_checksum"] == b["positions_checksum"]
-    return (f"Random input order / Morton input order: {b['wall_s'] / a['wall_s']:.3f} "
-            f"({b['wall_s']:.1f} s / {a['wall_s']:.1f} s); same collisions and positions "
-            f"(returned in the caller's order): {same}.")
+    runs = {"morton": [], "random": []}
+    for _ in range(max(1, args.repeats)):
+        runs["morton"].append(worker({"case": "shock", "box": 1000.0, "t_end": t_end,
+                                      "fingerprint": True}))
+        runs["random"].append(worker({"case": "shock", "box": 1000.0, "t_end": t_end,
+                                      "shuffle": True}))
+    a, b = (min(runs[k], key=lambda r: r["wall_s"]) for k in ("morton", "random"))
+    out["order"] = runs
+    same = all(r["collisions"] == a["collisions"] and
+               r["positions_checksum"] == a["positions_checksum"]
+               for r in runs["morton"] + runs["random"])
+    spread = {k: max(r["wall_s"] for r in v) / min(r["wall_s"] for r in v)
+              for k, v in runs.items()}
+    return (f"Random input order / Morton input order (best of {len(runs['morton'])} each, "
+            f"alternating): {b['wall_s'] / a['wall_s']:.3f} ({b['wall_s']:.1f} s / "
+            f"{a['wall_s']:.1f} s); slowest / fastest of the same case: "
+            f"{spread['morton']:.2f} (Morton), {spread['random']:.2f} (random); same "
+            f"collisions and positions (returned in the caller's order) in every run: {same}.")
 
 
 def case_ambient(args, out):
