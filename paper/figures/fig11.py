@@ -11,7 +11,7 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-LONG = {"box": 2000.0, "t_end": 1e8, "seeds": (1, 2, 3, 4), "n_samples": 65}
+LONG = {"box": 2000.0, "t_end": 1e8, "seeds": (1, 2), "n_samples": 65}
 # the paper's schedule scans every moving particle each 100 collisions: ~25 one-core
 # minutes a seed to 1e8 t_c (against ~5 for the per-particle one), so 2 seeds
 LONG_PAPER = {**LONG, "seeds": (1, 2)}

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from theory.sedov import blast_prefactor
+from theory.sedov import blast_prefactor, blast_profile
 
 from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, T_LABEL, axes_for
@@ -38,10 +38,10 @@ class ElasticBlastFigure(Figure):
              "prefactor xi")
     scene = "elastic_blast"
     variants = (
-        Variant("2D", paper={"box": 3000.0, "t_end": 1e5, "seeds": (1, 2, 3, 4),
-                             "n_samples": 41}),
+        Variant("2D", paper={"box": 2000.0, "t_end": 3e4, "seeds": (1, 2, 3),
+                             "n_samples": 37}),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
-                paper={"box": 120.0, "t_end": 1e3, "seeds": (1, 2, 3, 4), "n_samples": 25}),
+                paper={"box": 120.0, "t_end": 1e3, "seeds": (1, 2, 3), "n_samples": 25}),
     )
 
     def compute(self, ctx):
@@ -90,10 +90,16 @@ class ElasticBlastFigure(Figure):
             prof = ens.stack("radial_profile")[:, j].mean(axis=0)
             arrays[f"profile_{k}"] = prof
             peak = int(np.argmax(prof[0]))
+            hydro = blast_profile(d, scene.phi, n=160)
+            arrays[f"hydro_x_{k}"] = np.asarray(hydro.x)
+            arrays[f"hydro_density_{k}"] = np.asarray(hydro.density)
+            arrays[f"hydro_velocity_{k}"] = np.asarray(hydro.velocity) / np.max(hydro.velocity)
             numbers[f"{lab}: profile at t = {ens.t[j]:.3g}: density peak / mean density, "
-                    "at r / R_front; centre density"] = (
+                    "at r / R_front; centre density; hydrodynamic solution (ours): "
+                    "density just behind the shock, at r / R = 0.5"] = (
                 f"{prof[0][peak]:.2f} at {(peak + 0.5) * 1.6 / prof.shape[1]:.2f}; "
-                f"{prof[0][0]:.3f}")
+                f"{prof[0][0]:.3f}; {hydro.compression:.3f}, "
+                f"{float(np.interp(0.5, hydro.x, hydro.density)):.3f}")
             curves.append({"label": v.label, "key": k, "dim": d, "t_clean": t_end,
                            "t_profile": float(ens.t[j]), "xi_hydro": xi_hydro})
         info = {"curves": curves, "csv_comment": "elastic blast: local exponents per half "
@@ -101,7 +107,7 @@ class ElasticBlastFigure(Figure):
         return FigureData(self.number, ctx.scale, arrays, numbers, info, {}, {})
 
     def csv_columns(self, data):
-        return {k: v for k, v in data.arrays.items() if not k.startswith("profile")}
+        return {k: v for k, v in data.arrays.items() if not k.startswith(("profile", "hydro"))}
 
     def draw(self, data, ax=None):
         fig, axes = axes_for(ax, 1, 3, figsize=(13, 4))
@@ -129,6 +135,11 @@ class ElasticBlastFigure(Figure):
             Tn = prof[2] / max(np.max(prof[2]), 1e-300)
             ax3.plot(x, u, "--", color=COLORS[i], label=r"$u_r$ / max")
             ax3.plot(x, Tn, ":", color=COLORS[i], label="T / max")
+            if f"hydro_x_{k}" in A:                 # absent in data saved before it was added
+                ax3.plot(A[f"hydro_x_{k}"], A[f"hydro_density_{k}"], "-", lw=0.6,
+                         color="0.4", label="hydrodynamic (ours): density, r / R")
+                ax3.plot(A[f"hydro_x_{k}"], A[f"hydro_velocity_{k}"], "--", lw=0.6,
+                         color="0.4", label=r"hydrodynamic: $u_r$ / max")
             if c.get("xi_hydro") is not None:      # absent in data saved before it was added
                 ax2.axhline(c["xi_hydro"], color=COLORS[i], lw=0.8, ls="-.",
                             label=f"{c['label']}: hydrodynamic (ours)")

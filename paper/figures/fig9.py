@@ -13,9 +13,11 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-BIG = {"box": 3500.0, "t_end": 1e7, "seeds": (1, 2, 3, 4), "n_samples": 57}
+BIG = {"box": 3500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 57}
 # the paper's scene (data/scenes/paper.toml): L = 1000 to 1e6 t_c, 10 samples per decade
 PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
+# the smaller delta and the viscoelastic law cost ~3x more collisions: to 3e5 t_c
+PAPER_SHORT = {"box": 1000.0, "t_end": 3e5, "n_samples": 56}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
 
 
@@ -32,17 +34,15 @@ class Late2DFigure(Figure):
     # quick: L = 150 - 450; paper: L = 1000 to 1e6 t_c (the paper's scene,
     # data/scenes/paper.toml) and L = 3500 to 1e7 for "long"
     variants = (
-        Variant("delta = 1e-4", paper={**PAPER, "seeds": tuple(range(1, 9))}),
+        Variant("delta = 1e-4", paper={**PAPER, "seeds": (1, 2)}),
         Variant("delta = 1e-4, long", quick={"box": 450.0, "t_end": 6e4, "n_samples": 39},
                 paper=BIG),
-        Variant("delta = 1e-5, long", {"delta": 1e-5}, paper={**BIG, "seeds": (1, 2)},
-                scales=("paper",)),
         Variant("delta = 1e-6", {"delta": 1e-6},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
-                paper={**PAPER, "seeds": (1, 2, 3, 4)}),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}),
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
-                paper={**PAPER, "seeds": (1, 2, 3, 4)}),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}),
     )
 
     def compute(self, ctx):
