@@ -12,9 +12,10 @@ from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
 LONG = {"box": 2000.0, "t_end": 1e8, "seeds": (1, 2), "n_samples": 65}
-# the paper's schedule scans every moving particle each 100 collisions: ~25 one-core
-# minutes a seed to 1e8 t_c (against ~5 for the per-particle one), so 2 seeds
-LONG_PAPER = {**LONG, "seeds": (1, 2)}
+# the paper's schedule scans every moving particle each 100 collisions, ~5x dearer a
+# decade than the per-particle one: one decade beyond the paper (1e7 t_c) for it, two
+# (1e8 t_c) for the per-particle one
+LONG_PAPER = {**LONG, "t_end": 1e7, "n_samples": 57}
 
 
 class HoppingLongFigure(Figure):
@@ -31,8 +32,6 @@ class HoppingLongFigure(Figure):
         Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
         Variant("per-particle schedule, v0 = 10",
                 {"effects": {"hopping": {"scope": "particle", "every": 1}}}, paper=LONG),
-        Variant("paper's schedule, v0 = 100", {"v0": 100.0}, paper=LONG_PAPER,
-                scales=("paper",)),
     )
 
     def compute(self, ctx):
