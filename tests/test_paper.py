@@ -236,6 +236,6 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
                                                                        "particle": 1e8}
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
-    assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-6}
+    assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
     assert any("viscoelastic" in s.effects for s in d3)
     assert FIGURES[10].scenes("paper") == FIGURES[9].scenes("paper")

@@ -27,8 +27,8 @@ class Late3DFigure(Figure):
              "shell: t^(2/7); which one, and how it moves with delta")
     scene = "late_3d"
     variants = (
-        Variant("delta = 1e-4", paper=MID),
-        Variant("delta = 1e-5", {"delta": 1e-5}, scales=("quick", "tiny")),
+        Variant("delta = 1e-4", paper={**MID, "seeds": (1, 2, 3, 4)}),
+        Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
                 paper=MID),
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},

@@ -42,6 +42,10 @@ class ElasticBlastFigure(Figure):
                              "n_samples": 37}),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
                 paper={"box": 120.0, "t_end": 1e3, "seeds": (1, 2, 3), "n_samples": 25}),
+        # a decade further: R ~ t^(2/5) reaches 0.4 L = 112 by 1e4 t_c (8.4 M spheres)
+        Variant("3D, long", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
+                paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2), "n_samples": 33},
+                scales=("paper",)),
     )
 
     def compute(self, ctx):

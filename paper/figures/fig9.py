@@ -21,6 +21,29 @@ PAPER_SHORT = {"box": 1000.0, "t_end": 3e5, "n_samples": 56}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
 
 
+DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
+
+
+def delta_crossover_time(ens):
+    """The first sample time (t_c) at which the front's speed dR_front/dt (ensemble
+    mean, velocity units of the scene) falls below DELTA_FACTOR * delta: from then on the
+    shell's collisions, whose normal speeds are of the order of the front's, fall under
+    the delta rule and are elastic. None if never reached (or no delta)."""
+    if ens.scene.delta <= 0 or "radius_front" not in ens.scene.observables:
+        return None
+    t = ens.t * ens.runs[0].meta["t_c_engine_units"]
+    rf = ens.mean("radius_front")
+    v = np.gradient(rf, t)
+    hit = np.flatnonzero((v < DELTA_FACTOR * ens.scene.delta) & (ens.t > 10.0))
+    return float(ens.t[hit[0]]) if hit.size else None
+
+
+def _decay_row(d):
+    return (f"c1 = {fmt(d.c1, d.c1_err)}; constant beta {d.z_const:+.1f} sigma away (chi2 "
+            f"{d.chi2_const:.3g}), 1/(2 ln t) {d.z_log:+.1f} sigma (chi2 {d.chi2_log:.3g}), "
+            f"{d.dof} dof")
+
+
 class Late2DFigure(Figure):
     number = 9
     paper_number = None
@@ -82,10 +105,20 @@ class Late2DFigure(Figure):
                     d = None
                 if d is not None:
                     numbers[f"{lab}: 1/beta = c0 + c1 ln t on t >= {LATE:g} (constant beta: "
-                            "c1 = 0; pushed shell: c1 -> 2)"] = (
-                        f"c1 = {fmt(d.c1, d.c1_err)}; constant beta {d.z_const:+.1f} sigma "
-                        f"away (chi2 {d.chi2_const:.3g}), 1/(2 ln t) {d.z_log:+.1f} sigma "
-                        f"(chi2 {d.chi2_log:.3g}), {d.dof} dof")
+                            "c1 = 0; pushed shell: c1 -> 2)"] = _decay_row(d)
+            t_delta = delta_crossover_time(ens)
+            numbers[f"{lab}: t_delta, where the front's speed falls below "
+                    f"{DELTA_FACTOR:g} delta"] = ("not reached" if t_delta is None
+                                                  else f"{t_delta:.3g} t_c")
+            early = (b.t >= LATE) & (b.hi <= (t_delta or np.inf))
+            if early.sum() >= 3 and early.sum() < lb.sum():
+                try:
+                    d = fitting.decay_test(b.t[early], b.slope[early], b.err[early])
+                except ValueError:
+                    d = None
+                if d is not None:
+                    numbers[f"{lab}: the same test on windows ending before t_delta"] = (
+                        _decay_row(d))
         info = {"curves": curves, "late": LATE,
                 "csv_comment": "local exponents per half decade (t = window centre, t_c); "
                                "errors: standard error over the runs"}
