@@ -6,6 +6,7 @@ this command merges each variant's runs into the ensemble the figure loads with
 `shock paper --scale paper --figure N --reuse`:
 
     python -m paper.campaign RUNS_DIR [-o data/ensembles] [--figures 9 10 11 12 13]
+    python -m paper.campaign --costs [data/ensembles]    # what each bundled variant cost
 
 A run belongs to a variant when its scene has the variant's physics (every key but the
 name and the seeds); a variant is written only when the runs cover all its seeds.
@@ -63,12 +64,39 @@ def collect(runs_dir, out_dir, figures=(9, 10, 11, 12, 13), log=print) -> list:
     return written
 
 
+def cost_table(folder) -> str:
+    """A markdown table of the bundled ensembles in `folder`: particles, runs, t_end,
+    collisions and one-core seconds per run (means over the runs, as recorded when they
+    ran) and the engine state's memory estimate per run (sim.initial.memory_estimate)."""
+    from sim.initial import memory_estimate
+
+    rows = ["| ensemble | dim | L | particles | runs | t_end (t_c) | collisions per run | "
+            "one-core s per run | state memory per run (MB) |",
+            "|:---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for p in sorted(Path(folder).glob("*.npz")):
+        ens = load_ensemble(p)
+        sc = ens.scene
+        m = [r.meta for r in ens.runs]
+        coll = sum(x["collisions"] for x in m) / len(m)
+        rows.append(f"| {p.stem} | {sc.dim} | {sc.box:g} | {m[0]['n_particles']:,} | "
+                    f"{len(m)} | {sc.t_end:.0e} | {coll:.3g} | "
+                    f"{ens.one_core_seconds / len(m):.0f} | "
+                    f"{memory_estimate(sc) / 1e6:.0f} |")
+    return "\n".join(rows)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", help="folder of the runs' result files (npz + json)")
+    ap.add_argument("runs", help="folder of the runs' result files (npz + json); with "
+                    "--costs, the folder of bundled ensembles")
+    ap.add_argument("--costs", action="store_true",
+                    help="print what each bundled ensemble in RUNS cost, and write nothing")
     ap.add_argument("-o", "--out", default="data/ensembles", help="where the ensembles go")
     ap.add_argument("--figures", type=int, nargs="+", default=[9, 10, 11, 12, 13])
     args = ap.parse_args(argv)
+    if args.costs:
+        print(cost_table(args.runs))
+        return 0
     collect(args.runs, args.out, args.figures)
     return 0
 

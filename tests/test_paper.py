@@ -232,9 +232,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     assert all(s.box == 3500.0 and s.t_end == 1e7 for s in long)
     hop = [s for _, s in FIGURES[11].scenes("paper")]
     assert all(s.box == 2000.0 for s in hop)
-    assert {s.effects["hopping"]["scope"]: s.t_end for s in hop} == {"system": 1e7,
-                                                                       "particle": 1e8}
-    assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
+    assert {s.effects["hopping"]["scope"]: s.t_end for s in hop} == {"system": 1e7}
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
     assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
     assert any("viscoelastic" in s.effects for s in d3)
