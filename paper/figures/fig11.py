@@ -1,9 +1,9 @@
 """Beyond the paper: hopping out of the plane at late times - is the paper's t^0.18 a
 regime or a passing value, and why do the two test schedules differ? Local exponent of R
-per half decade beyond the paper's 1e6 t_c for the paper's schedule (all moving
-particles every 100 collisions; to 1e7 t_c at paper scale) and, at the quick scale, the
-per-particle one (each particle after each of its own collisions), with where, when
-and how fast the removed particles were."""
+per half decade for the paper's schedule (all moving particles every 100 collisions)
+and the per-particle one (each particle after each of its own collisions), with where,
+when and how fast the removed particles were. (Meant to run two decades beyond the
+paper's 1e6 t_c; at paper scale it runs to 1e6 t_c only, see LONG_PAPER.)"""
 from __future__ import annotations
 
 import numpy as np
@@ -12,10 +12,10 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-# the paper's schedule scans every moving particle each 100 collisions: one decade
-# beyond the paper (1e7 t_c, ~9 one-core minutes a seed here); the per-particle schedule
-# runs at the quick scale only (at paper scale it is in Fig. 7, to 1e6 t_c)
-LONG_PAPER = {"box": 2000.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 57}
+# at paper scale both schedules at the paper's size and length (L = 1000 to 1e6 t_c) with
+# their removal statistics: 1e7 t_c at L = 2000 costs hours a seed with the paper's
+# schedule on the machine of 2026-12-17 (8.9e4 t_c in 11 one-core minutes)
+LONG_PAPER = {"box": 1000.0, "t_end": 1e6, "seeds": (1, 2), "n_samples": 61}
 
 
 class HoppingLongFigure(Figure):
@@ -31,8 +31,7 @@ class HoppingLongFigure(Figure):
     variants = (
         Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
         Variant("per-particle schedule, v0 = 10",
-                {"effects": {"hopping": {"scope": "particle", "every": 1}}},
-                scales=("quick", "tiny")),
+                {"effects": {"hopping": {"scope": "particle", "every": 1}}}, paper=LONG_PAPER),
     )
 
     def compute(self, ctx):
