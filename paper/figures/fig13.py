@@ -42,10 +42,6 @@ class ElasticBlastFigure(Figure):
                              "n_samples": 37}),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
                 paper={"box": 120.0, "t_end": 1e3, "seeds": (1, 2, 3), "n_samples": 25}),
-        # a decade further: R ~ t^(2/5) reaches 0.4 L = 112 by 1e4 t_c (8.4 M spheres)
-        Variant("3D, long", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
-                paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2), "n_samples": 33},
-                scales=("paper",)),
     )
 
     def compute(self, ctx):
@@ -76,18 +72,23 @@ class ElasticBlastFigure(Figure):
             scale = (E * (ens.t * t_c) ** 2 / rho) ** (1.0 / (d + 2))
             xi_f = ens.stack("radius_front") / scale
             xi_m = ens.stack("radius") / scale
-            ok = (ens.t >= 30.0) & (ens.t <= t_end)
+            # xi(t) relaxes for decades (2D: 2.2 at 10 t_c, 1.6 by 1e4): its last decade
+            ok = (ens.t >= t_end / 10.0) & (ens.t <= t_end)
             arrays.update({f"t_{k}": ens.t, f"xi_front_{k}": xi_f.mean(axis=0),
                            f"xi_mean_{k}": xi_m.mean(axis=0)})
             if ok.any():
                 xf = xi_f[:, ok].mean(axis=1)
                 xm = xi_m[:, ok].mean(axis=1)
                 se = lambda a: a.std(ddof=1) / math.sqrt(len(a)) if len(a) > 1 else np.nan  # noqa: E731
+                jl = int(np.searchsorted(ens.t, t_end, side="right")) - 1
+                xl = xi_f[:, jl]
                 txt = (f"front {fmt(xf.mean(), se(xf))}, mean radius {fmt(xm.mean(), se(xm))}"
-                       f" (t in [30, {t_end:.2g}] t_c)")
+                       f" (mean over t in [{t_end / 10:.2g}, {t_end:.2g}] t_c); front at "
+                       f"t = {ens.t[jl]:.2g}: {fmt(xl.mean(), se(xl))}")
                 txt += (f"; hydrodynamic estimate for the shock {xi_hydro:.4f} (our "
                         f"calculation, phi = {scene.phi:g}): front / estimate = "
-                        f"{xf.mean() / xi_hydro:.3f}")
+                        f"{xf.mean() / xi_hydro:.3f} (last decade), {xl.mean() / xi_hydro:.3f} "
+                        "(last sample)")
                 numbers[f"{lab}: prefactor xi of R = xi (E t^2 / rho)^(1/(d+2))"] = txt
             # profiles at the last clean sample
             j = int(np.searchsorted(ens.t, t_end, side="right")) - 1
