@@ -31,9 +31,6 @@ class Late3DFigure(Figure):
         Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
                 paper=MID),
-        # the same half a decade further (3.1 M spheres; R_front(1e5) ~ 60 < 0.4 L)
-        Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
-                paper={"box": 200.0, "t_end": 1e5, "seeds": (1, 2), "n_samples": 41}),
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"t_end": 1e3, "n_samples": 25}, paper=MID),
     )
