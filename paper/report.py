@@ -18,14 +18,17 @@ def write_report(path, outcomes: dict, scale: str, total: float) -> Path:
     w(f"# Paper figures from simulation ({scale} scale)\n\n")
     if scale == "paper":
         own = [n for n in outcomes if n in FIGURES and not FIGURES[n].paper_scene]
+        parts = []
         if len(own) < len(outcomes):
-            w("Scale: **paper** (the scene data/scenes/paper.toml: L = 1000, phi = 0.2, "
-              "r = 0.1, delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds; variants as listed).")
+            parts.append("Scale: **paper** (the scene data/scenes/paper.toml: L = 1000, "
+                         "phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds; "
+                         "variants as listed).")
         if own:
-            w(("\n\n" if len(own) < len(outcomes) else "Scale: **paper**. ") +
-              f"Figures {', '.join(map(str, own))} go beyond the paper and start from their "
-              "own scenes (box, runs and clean window in each row's label).")
-        w("\n\n")
+            parts.append(("" if parts else "Scale: **paper**. ") +
+                         f"Figures {', '.join(map(str, own))} go beyond the paper and start "
+                         "from their own scenes (box, runs and clean window in each row's "
+                         "label).")
+        w("\n\n".join(parts) + "\n\n")
     else:
         w(f"Scale: **{scale}**: small boxes and short times (scenes data/scenes/fig_*.toml), "
           "2-4 seeds; NOT the paper's L = 1000, t = 1e6, 8 seeds (run `shock paper --scale "

@@ -74,24 +74,23 @@ class ElasticBlastFigure(Figure):
             xi_m = ens.stack("radius") / scale
             # xi(t) relaxes for decades (2D: 2.2 at 10 t_c, 1.6 by 1e4): its last decade
             ok = (ens.t >= t_end / 10.0) & (ens.t <= t_end)
+            j = int(np.searchsorted(ens.t, t_end, side="right")) - 1   # last clean sample
             arrays.update({f"t_{k}": ens.t, f"xi_front_{k}": xi_f.mean(axis=0),
                            f"xi_mean_{k}": xi_m.mean(axis=0)})
             if ok.any():
                 xf = xi_f[:, ok].mean(axis=1)
                 xm = xi_m[:, ok].mean(axis=1)
                 se = lambda a: a.std(ddof=1) / math.sqrt(len(a)) if len(a) > 1 else np.nan  # noqa: E731
-                jl = int(np.searchsorted(ens.t, t_end, side="right")) - 1
-                xl = xi_f[:, jl]
+                xl = xi_f[:, j]
                 txt = (f"front {fmt(xf.mean(), se(xf))}, mean radius {fmt(xm.mean(), se(xm))}"
                        f" (mean over t in [{t_end / 10:.2g}, {t_end:.2g}] t_c); front at "
-                       f"t = {ens.t[jl]:.2g}: {fmt(xl.mean(), se(xl))}")
+                       f"t = {ens.t[j]:.2g}: {fmt(xl.mean(), se(xl))}")
                 txt += (f"; hydrodynamic estimate for the shock {xi_hydro:.4f} (our "
                         f"calculation, phi = {scene.phi:g}): front / estimate = "
                         f"{xf.mean() / xi_hydro:.3f} (last decade), {xl.mean() / xi_hydro:.3f} "
                         "(last sample)")
                 numbers[f"{lab}: prefactor xi of R = xi (E t^2 / rho)^(1/(d+2))"] = txt
             # profiles at the last clean sample
-            j = int(np.searchsorted(ens.t, t_end, side="right")) - 1
             prof = ens.stack("radial_profile")[:, j].mean(axis=0)
             arrays[f"profile_{k}"] = prof
             peak = int(np.argmax(prof[0]))

@@ -19,8 +19,6 @@ PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
 # the smaller delta and the viscoelastic law cost ~3x more collisions: to 3e5 t_c
 PAPER_SHORT = {"box": 1000.0, "t_end": 3e5, "n_samples": 56}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
-
-
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
 
 
@@ -38,7 +36,13 @@ def delta_crossover_time(ens):
     return float(ens.t[hit[0]]) if hit.size else None
 
 
-def _decay_row(d):
+def _decay_row(b, window):
+    """The decay test of the local exponents `b` in the windows `window` (a mask), as a
+    report row; None when fewer than three of them are positive."""
+    try:
+        d = fitting.decay_test(b.t[window], b.slope[window], b.err[window])
+    except ValueError:
+        return None
     return (f"c1 = {fmt(d.c1, d.c1_err)}; constant beta {d.z_const:+.1f} sigma away (chi2 "
             f"{d.chi2_const:.3g}), 1/(2 ln t) {d.z_log:+.1f} sigma (chi2 {d.chi2_log:.3g}), "
             f"{d.dof} dof")
@@ -70,7 +74,6 @@ class Late2DFigure(Figure):
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
-        late_betas = {}
         for v, scene in self.scenes(ctx.scale):
             ens = ctx.ensemble(scene, self.ensemble_key(v))
             t_end = _late.clean_end(ens)
@@ -97,28 +100,18 @@ class Late2DFigure(Figure):
                         " (1 + beta)/3"] = (f"{fmt(a.slope[j], a.err[j])}; "
                                             f"{fmt((1 + b.slope[j]) / 3, b.err[j] / 3)}")
             lb = b.t >= LATE
-            if lb.sum() >= 3:
-                late_betas[v.key] = (b.t[lb], b.slope[lb], b.err[lb])
-                try:
-                    d = fitting.decay_test(b.t[lb], b.slope[lb], b.err[lb])
-                except ValueError:          # fewer than three positive exponents
-                    d = None
-                if d is not None:
-                    numbers[f"{lab}: 1/beta = c0 + c1 ln t on t >= {LATE:g} (constant beta: "
-                            "c1 = 0; pushed shell: c1 -> 2)"] = _decay_row(d)
+            row = _decay_row(b, lb) if lb.sum() >= 3 else None
+            if row is not None:
+                numbers[f"{lab}: 1/beta = c0 + c1 ln t on t >= {LATE:g} (constant beta: "
+                        "c1 = 0; pushed shell: c1 -> 2)"] = row
             t_delta = delta_crossover_time(ens)
             numbers[f"{lab}: t_delta, where the front's speed falls below "
                     f"{DELTA_FACTOR:g} delta"] = ("not reached" if t_delta is None
                                                   else f"{t_delta:.3g} t_c")
-            early = (b.t >= LATE) & (b.hi <= (t_delta or np.inf))
-            if early.sum() >= 3 and early.sum() < lb.sum():
-                try:
-                    d = fitting.decay_test(b.t[early], b.slope[early], b.err[early])
-                except ValueError:
-                    d = None
-                if d is not None:
-                    numbers[f"{lab}: the same test on windows ending before t_delta"] = (
-                        _decay_row(d))
+            early = lb & (b.hi <= (t_delta or np.inf))
+            row = _decay_row(b, early) if 3 <= early.sum() < lb.sum() else None
+            if row is not None:
+                numbers[f"{lab}: the same test on windows ending before t_delta"] = row
         info = {"curves": curves, "late": LATE,
                 "csv_comment": "local exponents per half decade (t = window centre, t_c); "
                                "errors: standard error over the runs"}
