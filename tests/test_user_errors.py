@@ -319,6 +319,9 @@ def test_memory_is_estimated_before_building(monkeypatch):
     assert state_bytes(n_small, n_cells_total(eng.nc, 2), 2) == \
         pytest.approx(eng.state_bytes_per_particle * n_small, abs=64 * 20)
     assert sim.initial.memory_estimate(small) > eng.state_bytes_per_particle * n_small
+    hop = sim.build_system(small.replace(effects={"hopping": {}}), 1).engine
+    assert state_bytes(hop.n, n_cells_total(hop.nc, 2), 2, hopping=True) == \
+        pytest.approx(hop.state_bytes_per_particle * hop.n, abs=64 * 20)
     s = sim.Scene(name="big", box=5000.0, seeds=(1, 2))
     need = sim.initial.memory_estimate(s)
     n = round(0.2 * 5000.0 ** 2 / (np.pi / 4)) + 4      # disks + the impulse
