@@ -64,6 +64,11 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     """
     seed = scene.seeds[0] if seed is None else int(seed)
     t_wall0 = time.perf_counter()
+
+    def wall_so_far():
+        """Wall seconds of this run over all its processes (each includes its build)."""
+        return (wall_before or 0.0) + time.perf_counter() - t_wall0
+
     loaded = None
     if resume and checkpoint is not None and Path(checkpoint).exists():
         loaded = read_checkpoint(checkpoint, scene, seed)      # before any long work
@@ -76,8 +81,9 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     series = {k: [] for k in names}
     snapshots = []
     start = 0
+    wall_before = 0.0
     if loaded is not None:
-        start, series, snapshots, state = loaded
+        start, series, snapshots, state, wall_before = loaded
         eng.load_state_dict(state)
     snap_set = set(scene.snapshot_times)
     bar = None
@@ -135,7 +141,8 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
             if k + 1 < len(times):
                 check_cost(ts)
             if checkpoint is not None and time.perf_counter() - last_ck > checkpoint_every:
-                write_checkpoint(checkpoint, scene, seed, eng, k + 1, series, snapshots)
+                write_checkpoint(checkpoint, scene, seed, eng, k + 1, series, snapshots,
+                                 wall_so_far())
                 last_ck = time.perf_counter()
         else:
             k = len(times)
@@ -150,17 +157,21 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
             bar.close()
     n_done = len(series[names[0]]) if names else k
     if checkpoint is not None and stopped is None:
-        write_checkpoint(checkpoint, scene, seed, eng, n_done, series, snapshots)
+        write_checkpoint(checkpoint, scene, seed, eng, n_done, series, snapshots,
+                         wall_so_far())
     meta = {
         "scene": scene.to_dict(), "scene_hash": scene.hash(), "seed": seed,
         "version": VERSION, "status": status, "units": UNITS,
         "engine": "sticky1d" if scene.sticky else "event-driven",
-        "wall_time_s": time.perf_counter() - t_wall0, "t_c_engine_units": system.t_c,
+        "wall_time_s": wall_so_far(), "t_c_engine_units": system.t_c,
         "events": eng.counter("events"), "collisions": eng.collisions,
         "delta_rule_collisions": eng.counter("delta_rule"),
         "invalid_events": eng.counter("invalid"), "cell_crossings": eng.counter("crossings"),
         **system.info,
     }
+    if wall_before is None:
+        meta["wall_time_note"] = ("resumed from a checkpoint that did not record its cost: "
+                                  "wall_time_s counts the last process only")
     if stopped is not None:
         meta["stop"] = str(stopped)
     result = RunResult(t=times[:n_done],
@@ -172,8 +183,10 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     return result
 
 
-def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots):
-    """The engine's state, the series and snapshots so far, and where to continue."""
+def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wall_s=None):
+    """The engine's state, the series and snapshots so far, where to continue, and
+    `wall_s`, the wall seconds the run has cost so far over all its processes (so that a
+    resumed run reports its whole cost)."""
     d = eng.state_dict()
     for k, v in series.items():
         d[f"series_{k}"] = np.asarray(v)
@@ -181,12 +194,16 @@ def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots):
     meta = {"schema": SCHEMA, "kind": "checkpoint", "scene": scene.to_dict(),
             "scene_hash": scene.hash(), "seed": int(seed), "next_sample": int(next_sample),
             "version": VERSION}
+    if wall_s is not None:
+        meta["wall_time_s"] = float(wall_s)
     d["meta_json"] = np.array(json.dumps(meta))
     atomic_savez(path, d, compressed=False)
 
 
 def read_checkpoint(path, scene, seed):
-    """(next sample, series, snapshots, engine state) of a checkpoint of `scene`/`seed`."""
+    """(next sample, series, snapshots, engine state, wall seconds so far) of a
+    checkpoint of `scene`/`seed`; the wall seconds are None for a checkpoint that did not
+    record them."""
     if Path(path).is_dir():
         raise InputError(f"checkpoint {path} is a folder, not a file")
     if not is_npz(path):
@@ -210,7 +227,9 @@ def read_checkpoint(path, scene, seed):
             state = {k: ck[k] for k in files if k.startswith(("state.", "engine_"))}
             series = {k: list(ck[f"series_{k}"]) for k in scene.observables}
             snaps = unpack_snapshots({k: ck[k] for k in files if k.startswith("snapshot")})
-            return int(meta["next_sample"]), series, snaps, state
+            wall = meta.get("wall_time_s")
+            return int(meta["next_sample"]), series, snaps, state, \
+                (None if wall is None else float(wall))
     except InputError:
         raise
     except (ValueError, OSError, EOFError, KeyError) as exc:

@@ -144,6 +144,35 @@ def test_restart_is_bit_identical(tmp_path):
     assert resumed.meta["events"] == full.meta["events"]
 
 
+def test_a_resumed_run_reports_the_cost_of_all_its_processes(tmp_path):
+    import json
+    import time
+
+    from sim.runner import read_checkpoint
+    s = Scene(**QUICK)
+    ck = tmp_path / "ck.npz"
+    run_scene(s, checkpoint=ck, stop_after_samples=7)
+    first = read_checkpoint(ck, s, 4)[4]
+    assert first is not None and first > 0
+    t0 = time.perf_counter()
+    resumed = run_scene(s, checkpoint=ck, resume=True)
+    this_process = time.perf_counter() - t0
+    assert resumed.meta["wall_time_s"] >= first + 0.95 * this_process - 0.01
+    assert "wall_time_note" not in resumed.meta
+    # a checkpoint that does not record its cost (older versions): said, not hidden
+    ck2 = tmp_path / "ck2.npz"
+    run_scene(s, checkpoint=ck2, stop_after_samples=7)
+    with np.load(ck2) as z:
+        d = {k: z[k] for k in z.files}
+    meta = json.loads(str(d["meta_json"]))
+    meta.pop("wall_time_s")
+    d["meta_json"] = np.array(json.dumps(meta))
+    np.savez(ck2, **d)
+    assert read_checkpoint(ck2, s, 4)[4] is None
+    again = run_scene(s, checkpoint=ck2, resume=True)
+    assert "last process only" in again.meta["wall_time_note"]
+
+
 def test_resume_refuses_another_scene(tmp_path):
     s = Scene(**QUICK)
     ck = tmp_path / "ck.npz"
