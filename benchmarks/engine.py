@@ -245,11 +245,15 @@ def case_big(args, out):
     lb, lp = r["decades"][-1], p["decades"][-1]
     cb = lb["wall_s"] / lb["collisions"]
     cp = lp["wall_s"] / lp["collisions"]
+    eb, ep = lb["events"] / lb["collisions"], lp["events"] / lp["collisions"]
+    xb, xp = (d["crossings"] / d["collisions"] for d in (lb, lp))
     out["big"] = r
     return (f"L = 3000 ({r['n']} disks) to {t_end:.0e} t_c: {r['wall_s']:.0f} s, "
             f"{r['collisions']:.3g} collisions; last decade {lb['collisions'] / lb['wall_s'] / 1e6:.3f} "
             f"M coll/s with {lb['moving']} moving, against {lp['collisions'] / lp['wall_s'] / 1e6:.3f} "
-            f"in the L = 1000 scene's last decade: cost per collision ratio {cb / cp:.2f}.")
+            f"in the L = 1000 scene's last decade: cost per collision ratio {cb / cp:.2f}; "
+            f"events per collision {eb:.2f} against {ep:.2f} (cell crossings {xb:.2f} against "
+            f"{xp:.2f}), so cost per event ratio {cb / eb / (cp / ep):.2f}.")
 
 
 CASES = {"gas": case_gas, "counts": case_counts, "paper": case_paper, "order": case_order,
