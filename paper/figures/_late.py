@@ -9,6 +9,37 @@ import fitting
 from ..figure import PERIODIC_FRACTION
 
 PER_DECADE = 2          # local exponents per half decade
+DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
+
+
+def front_speed_over_delta(ens):
+    """The front's speed dR_front/dt (ensemble mean, velocity units of the scene) over
+    delta at each sample; None without delta or a front radius."""
+    if ens.scene.delta <= 0 or "radius_front" not in ens.scene.observables:
+        return None
+    t = ens.t * ens.runs[0].meta["t_c_engine_units"]
+    return np.gradient(ens.mean("radius_front"), t) / ens.scene.delta
+
+
+def delta_crossover_time(ens):
+    """The first sample time (t_c) at which the front's speed falls below DELTA_FACTOR *
+    delta: from then on the shell's collisions, whose normal speeds are of the order of
+    the front's, fall under the delta rule and are elastic (calibrated in 2D; in 3D the
+    crossover begins earlier, near 9 delta, see docs/asymptotics.md). None if never
+    reached (or no delta)."""
+    v = front_speed_over_delta(ens)
+    if v is None:
+        return None
+    hit = np.flatnonzero((v < DELTA_FACTOR) & (ens.t > 10.0))
+    return float(ens.t[hit[0]]) if hit.size else None
+
+
+def report_delta_crossover(numbers: dict, label: str, ens):
+    """Add the report row of t_delta (delta_crossover_time) under `label`; returns it."""
+    t_delta = delta_crossover_time(ens)
+    numbers[f"{label}: t_delta, where the front's speed falls below {DELTA_FACTOR:g} "
+            "delta"] = "not reached" if t_delta is None else f"{t_delta:.3g} t_c"
+    return t_delta
 
 
 def clean_end(ens) -> float:

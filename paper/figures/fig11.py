@@ -2,8 +2,8 @@
 regime or a passing value, and why do the two test schedules differ? Local exponent of R
 per half decade for the paper's schedule (all moving particles every 100 collisions)
 and the per-particle one (each particle after each of its own collisions), with where,
-when and how fast the removed particles were. (Meant to run two decades beyond the
-paper's 1e6 t_c; at paper scale it runs to 1e6 t_c only, see LONG_PAPER.)"""
+when and how fast the removed particles were. A decade beyond the paper's 1e6 t_c at
+paper scale (to 1e7 t_c, see LONG_PAPER)."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,10 +12,30 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-# at paper scale both schedules at the paper's size and length (L = 1000 to 1e6 t_c) with
-# their removal statistics: 1e7 t_c at L = 2000 costs hours a seed with the paper's
-# schedule on the machine of 2026-12-17 (8.9e4 t_c in 11 one-core minutes)
-LONG_PAPER = {"box": 1000.0, "t_end": 1e6, "seeds": (1, 2), "n_samples": 61}
+# at paper scale a decade beyond the paper's 1e6 t_c, each schedule in a box whose front
+# stays below 0.4 L to 1e7 t_c (from the 1e6 t_c runs at L = 1000: front 195 with the
+# paper's schedule, 294 per particle, allowing alpha up to 0.4 after the delta
+# crossover). 1e8 t_c is out of reach for the paper's schedule: its test is O(N_moving)
+# every 100 collisions, and past 1e6 t_c both grow (5.6e6 t_c: 460 us a collision)
+LONG_PAPER = {"box": 1500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 71}
+LONG_PER_PARTICLE = {**LONG_PAPER, "box": 2600.0}
+
+
+def _per_decade(ens, t_end) -> str:
+    """Removals, collisions and the delta rule's share of the collisions in each decade
+    of the clean window (means over the runs): when the hopping stops and why."""
+    t = ens.t
+    rem, coll, dr = (ens.mean(k) for k in ("removed", "collisions", "delta_rule"))
+    parts = []
+    for e in range(1, 9):
+        hi, lo = 10.0 ** e, 10.0 ** (e - 1)
+        if hi > t_end * 1.0001 or lo < t[0] * 0.9999:
+            continue
+        i, j = (int(np.argmin(np.abs(np.log(t / x)))) for x in (lo, hi))
+        dc = coll[j] - coll[i]
+        share = (dr[j] - dr[i]) / dc if dc > 0 else float("nan")
+        parts.append(f"1e{e}: {rem[j] - rem[i]:.0f}, {dc:.3g}, {share:.3f}")
+    return "; ".join(parts) or "n/a (no whole decade in the clean window)"
 
 
 class HoppingLongFigure(Figure):
@@ -25,13 +45,14 @@ class HoppingLongFigure(Figure):
     paper_scene = False
     name = "fig11_hopping_long"
     title = "beyond the paper: hopping at late times"
-    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: two more "
-             "decades, and what each test schedule removes")
+    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: one more "
+             "decade, where the delta rule takes over, and what each test schedule removes")
     scene = "hop_long"
     variants = (
         Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
         Variant("per-particle schedule, v0 = 10",
-                {"effects": {"hopping": {"scope": "particle", "every": 1}}}, paper=LONG_PAPER),
+                {"effects": {"hopping": {"scope": "particle", "every": 1}}},
+                paper=LONG_PER_PARTICLE),
     )
 
     def compute(self, ctx):
@@ -55,21 +76,31 @@ class HoppingLongFigure(Figure):
                            f"r_rel_{k}": r_rel, f"v_removed_{k}": v_rem,
                            f"v_moving_{k}": v_mov, f"ncoll_removed_{k}": c_rem,
                            f"moving_{k}": ens.mean("moving"), f"R_{k}": ens.mean("radius")})
-            curves.append({"label": v.label, "key": k, "t_clean": t_end})
             lab = f"{v.label} (L = {scene.box:g}, {len(ens.runs)} runs, clean to {t_end:.2g})"
             numbers[f"{lab}: alpha of R per half decade"] = _late.fmt_slopes(a)
             late = a.t >= 1e3
             if late.sum() >= 2:
                 numbers[f"{lab}: alpha over the last three half decades"] = ", ".join(
                     fmt(x, e) for x, e in zip(a.slope[late][-3:], a.err[late][-3:]))
-            tot = ens.mean("removed")[-1]
-            ok = np.isfinite(r_rel)
-            if ok.any():
+            t_delta = _late.report_delta_crossover(numbers, lab, ens)
+            curves.append({"label": v.label, "key": k, "t_clean": t_end, "t_delta": t_delta})
+            numbers[f"{lab}: per decade ending at t: removed, collisions, share of them "
+                    "under the delta rule"] = _per_decade(ens, t_end)
+            live = ens.mean("moving")
+            windows = [("by the end", ens.t <= t_end)]
+            if t_delta is not None and t_delta < t_end:
+                windows.insert(0, (f"to t_delta ({t_delta:.2g} t_c)", ens.t <= t_delta))
+            for when, upto in windows:
+                ok = np.isfinite(r_rel) & upto
+                if not ok.any():
+                    continue
                 i = np.flatnonzero(ok)
+                j = i[-1]
                 wts = n_rem[i] / n_rem[i].sum()
-                numbers[f"{lab}: removed by the end; where (radius at removal / R_front), "
+                rem = ens.mean("removed")[j]
+                numbers[f"{lab}: removed {when}; where (radius at removal / R_front), "
                         "radial speed at removal / mean of the moving, collisions before"] = (
-                    f"{tot:.0f} of {ens.mean('moving')[-1] + tot:.0f} set in motion; "
+                    f"{rem:.0f} of {live[j] + rem:.0f} set in motion; "
                     f"r/R_front {np.sum(wts * r_rel[i]):.2f}; "
                     f"v_r {np.sum(wts * v_rem[i] / np.maximum(v_mov[i], 1e-300)):.2f} x; "
                     f"{np.sum(wts * c_rem[i]):.3g} collisions")
@@ -87,7 +118,11 @@ class HoppingLongFigure(Figure):
                           [(1 / 3, r"$1/3$", GUIDE_COLOR["1/3"]),
                            (0.18, r"$0.18$", GUIDE_COLOR["0.18"])],
                           r"$\alpha(t) = d\ln R/d\ln t$")
-        axes[0].set_title("hopping, kappa = 0.2", fontsize=8)
+        for i, c in enumerate(cs):
+            if c.get("t_delta"):
+                axes[0].axvline(c["t_delta"], color=COLORS[i], ls=":", lw=0.9)
+        axes[0].set_title("hopping, kappa = 0.2 (dotted: t_delta, where the front's speed "
+                          "falls below 3 delta)", fontsize=8)
         for i, c in enumerate(cs):
             k = c["key"]
             axes[1].plot(A[f"t_{k}"], A[f"removed_{k}"], "-", color=COLORS[i], lw=1.2,

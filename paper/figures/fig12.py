@@ -1,8 +1,8 @@
 """Beyond the paper: 3D, the case that tells the mechanisms apart. A shell whose radial
 momentum is conserved grows as t^(1/(d+1)) = t^(1/4); a shell pushed by an adiabatic
 hot core as t^(2/(d+4)) = t^(2/7). Local exponents of R (mean, rms and front radius) and
-of P per half decade, for delta = 1e-4, 1e-5, 1e-6 and viscoelastic spheres, with the
-momentum budget's shares."""
+of P per half decade, for delta = 1e-4, 1e-5, 1e-6 and viscoelastic spheres (L = 120 to
+3e4 t_c) and delta = 1e-6 at L = 200 to 1e5 t_c, with the momentum budget's shares."""
 from __future__ import annotations
 
 import numpy as np
@@ -31,6 +31,10 @@ class Late3DFigure(Figure):
         Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
                 paper=MID),
+        # the same half a decade further (3.06 M spheres, R_front(1e5) = 58 < 0.4 L;
+        # about 20 one-core minutes a seed here)
+        Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
+                paper={"box": 200.0, "t_end": 1e5, "seeds": (1, 2, 3), "n_samples": 41}),
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"t_end": 1e3, "n_samples": 25}, paper=MID),
     )
@@ -50,6 +54,12 @@ class Late3DFigure(Figure):
                 name = {"alpha": "alpha of the mean R", "alpharms": "alpha of R_rms",
                         "alphaf": "alpha of R_front", "beta": "beta of P"}[pre]
                 numbers[f"{lab}: {name} per half decade"] = _late.fmt_slopes(sl)
+            speed = _late.front_speed_over_delta(ens)
+            if speed is not None:
+                i = int(np.searchsorted(ens.t, t_end, side="right")) - 1
+                numbers[f"{lab}: the front's speed over delta at the clean window's end "
+                        "(the delta rule's crossover begins near 9 in 3D, 3 in 2D)"] = \
+                    f"{speed[i]:.3g}"
             curves.append({"label": v.label, "key": k, "t_clean": t_end})
             B = ens.stack("momentum_budget")
             t = ens.t

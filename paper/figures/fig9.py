@@ -19,21 +19,6 @@ PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
 # the smaller delta and the viscoelastic law cost ~3x more collisions: to 3e5 t_c
 PAPER_SHORT = {"box": 1000.0, "t_end": 3e5, "n_samples": 56}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
-DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
-
-
-def delta_crossover_time(ens):
-    """The first sample time (t_c) at which the front's speed dR_front/dt (ensemble
-    mean, velocity units of the scene) falls below DELTA_FACTOR * delta: from then on the
-    shell's collisions, whose normal speeds are of the order of the front's, fall under
-    the delta rule and are elastic. None if never reached (or no delta)."""
-    if ens.scene.delta <= 0 or "radius_front" not in ens.scene.observables:
-        return None
-    t = ens.t * ens.runs[0].meta["t_c_engine_units"]
-    rf = ens.mean("radius_front")
-    v = np.gradient(rf, t)
-    hit = np.flatnonzero((v < DELTA_FACTOR * ens.scene.delta) & (ens.t > 10.0))
-    return float(ens.t[hit[0]]) if hit.size else None
 
 
 def _decay_row(b, window):
@@ -104,10 +89,7 @@ class Late2DFigure(Figure):
             if row is not None:
                 numbers[f"{lab}: 1/beta = c0 + c1 ln t on t >= {LATE:g} (constant beta: "
                         "c1 = 0; pushed shell: c1 -> 2)"] = row
-            t_delta = delta_crossover_time(ens)
-            numbers[f"{lab}: t_delta, where the front's speed falls below "
-                    f"{DELTA_FACTOR:g} delta"] = ("not reached" if t_delta is None
-                                                  else f"{t_delta:.3g} t_c")
+            t_delta = _late.report_delta_crossover(numbers, lab, ens)
             early = lb & (b.hi <= (t_delta or np.inf))
             row = _decay_row(b, early) if 3 <= early.sum() < lb.sum() else None
             if row is not None:
