@@ -93,9 +93,12 @@ def run_shock(spec):
         rng = np.random.default_rng(12345)
         perm = rng.permutation(len(pos))
         pos, vel = pos[perm], vel[perm]
-    t_c = 1.0 / (V0 * math.sqrt(len(pos) / box ** 2))
+    v0 = spec.get("v0", V0)
+    vel = vel * (v0 / V0)
+    t_c = 1.0 / (v0 * math.sqrt(len(pos) / box ** 2))
+    kw = {"effects": {"hopping": spec["hopping"]}} if spec.get("hopping") else {}
     w0 = time.perf_counter()
-    e = Engine(pos, vel, box, restitution=R_SHOCK, delta=spec.get("delta", DELTA))
+    e = Engine(pos, vel, box, restitution=R_SHOCK, delta=spec.get("delta", DELTA), **kw)
     build = time.perf_counter() - w0
     decades = []
     t0 = time.perf_counter()
@@ -112,6 +115,8 @@ def run_shock(spec):
     out = {"wall_s": sum(d["wall_s"] for d in decades), "build_s": build,
            "decades": decades, **counters(e), "n": len(pos),
            "bytes_per_particle": getattr(e, "state_bytes_per_particle", None)}
+    if spec.get("hopping"):
+        out.update(hop_tests=e.counter("hop_tests"), removed=e.counter("removed"))
     if spec.get("shuffle") or spec.get("fingerprint"):
         x = e.positions()
         out["positions_checksum"] = float(np.sum(x * np.arange(1, len(x) + 1)[:, None]))

@@ -2,7 +2,7 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,paper,order,ambient,big,counts] [--out FILE]
+                                [--cases gas,paper,order,ambient,big,hopping,counts] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
 core, alternating between the engines, so load and cache state hit them alike:
@@ -22,7 +22,9 @@ core, alternating between the engines, so load and cache state hit them alike:
 * ambient: a paper-scale ambient variant (Lambda = 1/800, L = 1000: every particle moves;
   a window of 2e7 collisions after 20 t_c) against the elastic gas of the same N;
 * big: the shock at L = 3000 (2.3 M disks) to 1e7 t_c: its cost per collision in its
-  last decade against the L = 1000 scene's last decade (minutes).
+  last decade against the L = 1000 scene's last decade (minutes);
+* hopping: the paper's hopping schedule (all moving particles tested every 100
+  collisions; v0 = 10, L = 1250, to 2e6 t_c) against the baseline.
 
 Time unit of the shock scene: t_c = 1 / (v0 sqrt(n)). Construction (packing, ordering,
 cell lists) is timed apart and never counted in a rate.
@@ -256,8 +258,37 @@ def case_big(args, out):
             f"{xp:.2f}), so cost per event ratio {cb / eb / (cp / ep):.2f}.")
 
 
+def case_hopping(args, out):
+    """The paper's hopping schedule (kappa = 0.2, every 100 collisions, v0 = 10) at
+    L = 1250 to 2e6 t_c, past where its O(N_moving) test dominates, this tree against
+    the baseline, alternating; both must remove the same particles."""
+    spec = {"case": "shock", "box": 400.0 if args.quick else 1250.0, "v0": 10.0,
+            "t_end": 1e5 if args.quick else 2e6, "fingerprint": True,
+            "hopping": {"kappa": 0.2, "every": 100, "scope": "system"}}
+    runs = {"this": [], "base": []}
+    for _ in range(max(1, args.repeats)):
+        runs["this"].append(worker(spec))
+        if args.baseline:
+            runs["base"].append(worker(spec, args.baseline))
+    b = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items() if v}
+    out["hopping"] = b
+    rows = [[label, f"{r['wall_s']:.1f}", f"{r['collisions']:.3g}", f"{r['hop_tests']}",
+             f"{r['removed']}", f"{r['wall_s'] / r['collisions'] * 1e6:.1f}"]
+            for k, label in (("this", "this tree"), ("base", "baseline")) if k in b
+            for r in [b[k]]]
+    text = table(["engine", "wall (s)", "collisions", "hopping tests", "removed",
+                  "us per collision"], rows)
+    if "base" in b:
+        same = all(r["collisions"] == b["this"]["collisions"] and
+                   r["positions_checksum"] == b["this"]["positions_checksum"]
+                   for r in runs["this"] + runs["base"])
+        text += (f"\n\nThis tree / baseline: {b['base']['wall_s'] / b['this']['wall_s']:.2f}x "
+                 f"faster; same collisions and positions in every run: {same}.")
+    return text
+
+
 CASES = {"gas": case_gas, "counts": case_counts, "paper": case_paper, "order": case_order,
-         "ambient": case_ambient, "big": case_big}
+         "ambient": case_ambient, "big": case_big, "hopping": case_hopping}
 
 
 def machine() -> str:
