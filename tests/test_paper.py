@@ -225,15 +225,27 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
 
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
-    R_front(1e7) = 1280 for delta = 1e-4), 3D at L = 120, the elastic blasts, hopping
-    at the paper's size with both schedules; each with its scene's hash the bundled
-    ensembles are keyed by."""
+    R_front(1e7) = 1280 for delta = 1e-4), 3D at L = 120 and 200, the elastic blasts,
+    hopping to 1e7 t_c with both schedules; and every paper-scale variant of figures
+    9-13 has its complete ensemble bundled, with the scene's hash, so that --reuse
+    redraws them without running anything."""
+    from paper.figure import bundled_ensemble_path
+    from sim.results import read_result
+
     long = [s for v, s in FIGURES[9].scenes("paper") if "long" in v.label]
     assert all(s.box == 3500.0 and s.t_end == 1e7 for s in long)
     hop = [s for _, s in FIGURES[11].scenes("paper")]
-    assert all(s.box == 1000.0 and s.t_end == 1e6 for s in hop)
+    assert all(s.box >= 1500.0 and s.t_end == 1e7 for s in hop)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
     assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
     assert any("viscoelastic" in s.effects for s in d3)
     assert FIGURES[10].scenes("paper") == FIGURES[9].scenes("paper")
+    for n in (9, 10, 11, 12, 13):
+        fig = FIGURES[n]
+        for v, scene in fig.scenes("paper"):
+            path = bundled_ensemble_path(fig.ensemble_key(v))
+            assert path is not None and path.exists(), (n, v.label)
+            _, meta = read_result(path)
+            assert meta["scene_hash"] == scene.hash(), (n, v.label)
+            assert meta["status"] == "complete" and meta["n_runs"] == len(scene.seeds)
