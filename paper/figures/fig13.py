@@ -41,7 +41,9 @@ class ElasticBlastFigure(Figure):
         Variant("2D", paper={"box": 2000.0, "t_end": 3e4, "seeds": (1, 2, 3),
                              "n_samples": 37}),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
-                paper={"box": 120.0, "t_end": 1e3, "seeds": (1, 2, 3), "n_samples": 25}),
+                # a decade longer than L = 120 allows: front ~100 < 0.4 L at 1e4 t_c
+                # (8.4 M spheres, about 4e7 collisions a run)
+                paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2, 3), "n_samples": 33}),
     )
 
     def compute(self, ctx):
