@@ -68,7 +68,8 @@ def cost_table(folder) -> str:
     """A markdown table of the bundled ensembles in `folder`: particles, runs, t_end,
     collisions and one-core seconds per run (means over the runs, as recorded when they
     ran, over all the processes of a resumed run; ">=" where a run was resumed from a
-    checkpoint that did not record its cost) and the engine state's memory estimate per run (sim.initial.memory_estimate)."""
+    checkpoint that did not record its cost) and the engine state's memory estimate per
+    run (sim.initial.memory_estimate)."""
     from sim.initial import memory_estimate
 
     rows = ["| ensemble | dim | L | particles | runs | t_end (t_c) | collisions per run | "
@@ -79,8 +80,6 @@ def cost_table(folder) -> str:
         sc = ens.scene
         m = [r.meta for r in ens.runs]
         coll = sum(x["collisions"] for x in m) / len(m)
-        # a run resumed from a checkpoint that did not record its cost counts only its
-        # last process: the mean is then a lower bound
         low = ">= " if any("wall_time_note" in x for x in m) else ""
         rows.append(f"| {p.stem} | {sc.dim} | {sc.box:g} | {m[0]['n_particles']:,} | "
                     f"{len(m)} | {sc.t_end:.0e} | {coll:.3g} | "

@@ -64,11 +64,6 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     """
     seed = scene.seeds[0] if seed is None else int(seed)
     t_wall0 = time.perf_counter()
-
-    def wall_so_far():
-        """Wall seconds of this run over all its processes (each includes its build)."""
-        return (wall_before or 0.0) + time.perf_counter() - t_wall0
-
     loaded = None
     if resume and checkpoint is not None and Path(checkpoint).exists():
         loaded = read_checkpoint(checkpoint, scene, seed)      # before any long work
@@ -81,10 +76,14 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     series = {k: [] for k in names}
     snapshots = []
     start = 0
-    wall_before = 0.0
+    wall_before = 0.0           # None: resumed from a checkpoint that did not record it
     if loaded is not None:
         start, series, snapshots, state, wall_before = loaded
         eng.load_state_dict(state)
+
+    def wall_so_far():
+        """Wall seconds of this run over all its processes (each includes its build)."""
+        return (wall_before or 0.0) + time.perf_counter() - t_wall0
     snap_set = set(scene.snapshot_times)
     bar = None
     if progress is True:

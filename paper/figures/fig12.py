@@ -54,16 +54,15 @@ class Late3DFigure(Figure):
                 name = {"alpha": "alpha of the mean R", "alpharms": "alpha of R_rms",
                         "alphaf": "alpha of R_front", "beta": "beta of P"}[pre]
                 numbers[f"{lab}: {name} per half decade"] = _late.fmt_slopes(sl)
+            t = ens.t
+            i1 = int(np.searchsorted(t, t_end, side="right")) - 1      # last clean sample
             speed = _late.front_speed_over_delta(ens)
             if speed is not None:
-                i = int(np.searchsorted(ens.t, t_end, side="right")) - 1
                 numbers[f"{lab}: the front's speed over delta at the clean window's end "
                         "(the delta rule's crossover begins near 9 in 3D, 3 in 2D)"] = \
-                    f"{speed[i]:.3g}"
+                    f"{speed[i1]:.3g}"
             curves.append({"label": v.label, "key": k, "t_clean": t_end})
             B = ens.stack("momentum_budget")
-            t = ens.t
-            i1 = int(np.searchsorted(t, t_end, side="right")) - 1
             i0 = int(np.searchsorted(t, t_end / 30.0))
             if i1 > i0:
                 dP = B[:, i1, 0] - B[:, i0, 0]

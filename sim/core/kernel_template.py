@@ -895,53 +895,18 @@ def hop_remove(S, i):
 @njit(**KERNEL)
 def hopping_test_all(S):
     """The paper's schedule: test every moving particle at one instant (every K
-    collisions in the system), then remove those that hop.
-
-    The tests run in storage order, which is cell order, so that consecutive tests share
-    cache lines: in moving-list order (the order particles were set in motion) each test
-    missed the cache about 17 times, and the test is O(N_moving) every K collisions.
-    The decisions do not depend on the order (nobody moves or is removed until all are
-    taken), and the removals follow the moving list as before, so the trajectory is the
-    one of list-order tests, bit for bit. Scratch: iwork[DIM:DIM + W] a bitmap of 32
-    particles a word (W = N // 32 + 1), iwork[DIM + W:] the particles that hop."""
+    collisions in the system), then remove those that hop. Scratch iwork[>= N + DIM]."""
     S.cnt[C_HOP_TESTS] += 1
-    iw = S.iwork
-    n = S.p.F.shape[0]
-    nw = n // 32 + 1
-    bm = DIM
-    out = DIM + nw
-    for w in range(nw):
-        iw[bm + w] = 0
+    nd = 0
     for m in range(S.cnt[C_MOVING]):
         i = S.l.moving[m]
-        if not (flags(S.p, i) & FL_REMOVED):
-            iw[bm + (i >> 5)] |= np.int64(1) << (i & 31)
-    nd = 0
-    for w in range(nw):
-        word = iw[bm + w]
-        if word == 0:
+        if flags(S.p, i) & FL_REMOVED:
             continue
-        iw[bm + w] = 0
-        for b in range(32):
-            if (word >> b) & 1:
-                i = w * 32 + b
-                if hop_decide(S, i):
-                    iw[out + nd] = i
-                    nd += 1
-    if nd > 1:
-        # back to moving-list order, the order of removal
-        for r in range(nd):
-            i = iw[out + r]
-            iw[bm + (i >> 5)] |= np.int64(1) << (i & 31)
-        r = 0
-        for m in range(S.cnt[C_MOVING]):
-            i = S.l.moving[m]
-            if (iw[bm + (i >> 5)] >> (i & 31)) & 1:
-                iw[bm + (i >> 5)] &= ~(np.int64(1) << (i & 31))
-                iw[out + r] = i
-                r += 1
+        if hop_decide(S, i):
+            S.iwork[DIM + nd] = i
+            nd += 1
     for r in range(nd):
-        hop_remove(S, iw[out + r])
+        hop_remove(S, S.iwork[DIM + r])
 
 
 @njit(**KERNEL)

@@ -175,8 +175,7 @@ def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, hopping,
     return State(p=p, c=c, g=g, q=q, l=lists, prm=prm, iprm=iprm,
                  clock=np.zeros(2), cnt=np.zeros(len(COUNTERS), dtype=np.int64),
                  bud=np.zeros(len(BUDGET) if budget else 0),
-                 work=np.zeros(2 * dim),
-                 iwork=np.zeros(nh + (n // 32 + 1 if hopping else 0) + dim, dtype=np.int64))
+                 work=np.zeros(2 * dim), iwork=np.zeros(nh + dim, dtype=np.int64))
 
 
 def state_bytes(n: int, n_cells: int, dim: int, hopping: bool = False,
@@ -186,7 +185,7 @@ def state_bytes(n: int, n_cells: int, dim: int, hopping: bool = False,
     lay = layout(dim)
     n_buckets = 1 << max(6, int(np.ceil(np.log2(max(n // 8, 1)))))
     per = 8 * lay["F_WIDTH"] + 8 * lay["E_WIDTH"] + 4 * lay["I_WIDTH"] + 4 + 12
-    per += 20.25 if hopping else 0       # + the hopping test's bitmap
+    per += 20 if hopping else 0
     per += 8 if budget else 0
     return int(n * per + 4 * n_cells + 4 * (n_buckets + 1) + 16 + 8 * dim)
 
