@@ -48,7 +48,9 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         since the system was built, i.e. the run's own cost).
     checkpoint : path of a checkpoint file written every `checkpoint_every` wall seconds
         and at the end; with resume=True an existing checkpoint is continued, and the
-        continued run is bit-identical to an uninterrupted one. The checkpoint is read
+        continued run is bit-identical to an uninterrupted one. The checkpoint of a
+        finished shorter run of the same system continues it to this scene's t_end
+        (:func:`read_checkpoint`; meta["continued_from"] names that run). The checkpoint is read
         and checked (scene, seed) before the system is built.
     stop_after_samples : stop (as if interrupted) after this many samples (for tests).
 
@@ -78,7 +80,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     start = 0
     wall_before = 0.0           # None: resumed from a checkpoint that did not record it
     if loaded is not None:
-        start, series, snapshots, state, wall_before = loaded
+        start, series, snapshots, state, wall_before, continued = loaded
         eng.load_state_dict(state)
 
     def wall_so_far():
@@ -168,6 +170,8 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         "invalid_events": eng.counter("invalid"), "cell_crossings": eng.counter("crossings"),
         **system.info,
     }
+    if loaded is not None and loaded[5] is not None:
+        meta["continued_from"] = loaded[5]
     if wall_before is None:
         meta["wall_time_note"] = ("resumed from a checkpoint that did not record its cost: "
                                   "wall_time_s counts the last process only")
@@ -200,9 +204,12 @@ def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wal
 
 
 def read_checkpoint(path, scene, seed):
-    """(next sample, series, snapshots, engine state, wall seconds so far) of a
-    checkpoint of `scene`/`seed`; the wall seconds are None for a checkpoint that did not
-    record them."""
+    """(next sample, series, snapshots, engine state, wall seconds so far, continued) of
+    a checkpoint of `scene`/`seed`; the wall seconds are None for a checkpoint that did not
+    record them. The checkpoint may also be of a shorter run of the same system
+    (:meth:`Scene.continuation_problem`: only name, seeds, t_end and n_samples differ and
+    its sample times come first in this scene's); `continued` is then {"scene_hash",
+    "t_end"} of that run, else None."""
     if Path(path).is_dir():
         raise InputError(f"checkpoint {path} is a folder, not a file")
     if not is_npz(path):
@@ -220,15 +227,26 @@ def read_checkpoint(path, scene, seed):
             meta = json.loads(str(ck["meta_json"]))
             if meta.get("kind") != "checkpoint":
                 raise InputError(f"{path} is a result file, not a checkpoint")
-            if meta["scene_hash"] != scene.hash() or int(meta["seed"]) != int(seed):
-                raise InputError(f"checkpoint {path} belongs to another scene or seed "
-                                 f"(scene {meta['scene'].get('name')!r}, seed {meta['seed']})")
+            whose = f"(scene {meta['scene'].get('name')!r}, seed {meta['seed']})"
+            if int(meta["seed"]) != int(seed):
+                raise InputError(f"checkpoint {path} belongs to another scene or seed {whose}")
+            continued = None
+            if meta["scene_hash"] != scene.hash():
+                try:
+                    why = scene.continuation_problem(Scene.from_dict(meta["scene"]))
+                except InputError as exc:
+                    why = f"its scene is not readable here ({exc})"
+                if why is not None:
+                    raise InputError(f"checkpoint {path} belongs to another scene or seed "
+                                     f"{whose}: {why}")
+                continued = {"scene_hash": meta["scene_hash"],
+                             "t_end": float(meta["scene"]["t_end"])}
             state = {k: ck[k] for k in files if k.startswith(("state.", "engine_"))}
             series = {k: list(ck[f"series_{k}"]) for k in scene.observables}
             snaps = unpack_snapshots({k: ck[k] for k in files if k.startswith("snapshot")})
             wall = meta.get("wall_time_s")
             return int(meta["next_sample"]), series, snaps, state, \
-                (None if wall is None else float(wall))
+                (None if wall is None else float(wall)), continued
     except InputError:
         raise
     except (ValueError, OSError, EOFError, KeyError) as exc:

@@ -20,6 +20,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from shockbase import checks
 from shockbase.errors import InputError
 from shockbase.files import atomic_write_text, read_toml
@@ -170,6 +172,31 @@ class Scene:
         """The impulse points (fractions of the box) of effect impulse_points, or ()."""
         eff = self.effects.get("impulse_points")
         return tuple(eff["points"]) if eff else ()
+
+    # what a run may change when it is continued to a later t_end (sim.runner): what the
+    # physics depends on stays, only the bookkeeping and the sampling's far end change
+    CONTINUABLE = ("name", "seeds", "t_end", "n_samples")
+
+    def continuation_problem(self, earlier: "Scene") -> str | None:
+        """Why a run of `earlier` cannot be continued as a run of this scene, or None when
+        it can: every field but name, seeds, t_end and n_samples is the same, and the
+        sample times of `earlier` (t_c) are the first sample times of this scene (to
+        1e-12 relative), i.e. this scene samples the same log-spaced grid further on."""
+        mine, theirs = self.to_dict(), earlier.to_dict()
+        differ = [k for k in mine if k not in self.CONTINUABLE and mine[k] != theirs[k]]
+        if differ:
+            return "it differs in " + ", ".join(
+                f"{k} ({theirs[k]!r} there, {mine[k]!r} here)" for k in differ)
+        from .schedule import sample_times
+
+        old, new = sample_times(earlier), sample_times(self)
+        if len(old) > len(new) or not np.allclose(new[:len(old)], old, rtol=1e-12, atol=0):
+            return (f"its {len(old)} sample times (t_first = {earlier.t_first:g}, t_end = "
+                    f"{earlier.t_end:g}, n_samples = {earlier.n_samples}) are not the first "
+                    f"of this scene's {len(new)} (t_end = {self.t_end:g}, n_samples = "
+                    f"{self.n_samples}); to continue a run, keep its spacing: t_end = "
+                    "t_first * q^(n_samples - 1) with the same ratio q")
+        return None
 
     def replace(self, **changes) -> "Scene":
         return dataclasses.replace(self, **changes)

@@ -181,6 +181,40 @@ def test_resume_refuses_another_scene(tmp_path):
         run_scene(s.replace(restitution=0.2), checkpoint=ck, resume=True)
 
 
+def test_a_finished_run_continues_to_a_later_t_end_as_if_run_at_once(tmp_path):
+    # the same log grid (a quarter decade a sample) to 1e2 t_c, then on to 1e3 t_c
+    short = Scene(**{**QUICK, "t_end": 1e2, "n_samples": 9})
+    long = short.replace(name="t_long", t_end=1e3, n_samples=13)
+    assert long.continuation_problem(short) is None
+    ck = tmp_path / "ck.npz"
+    first = run_scene(short, checkpoint=ck)
+    assert first.meta["status"] == "complete" and "continued_from" not in first.meta
+    went_on = run_scene(long, checkpoint=ck, resume=True)
+    at_once = run_scene(long)
+    assert went_on.meta["status"] == "complete" and len(went_on.t) == 13
+    for k in at_once.series:
+        np.testing.assert_array_equal(went_on.series[k], at_once.series[k], err_msg=k)
+    assert went_on.meta["events"] == at_once.meta["events"]
+    assert went_on.meta["continued_from"] == {"scene_hash": short.hash(), "t_end": 1e2}
+    assert went_on.meta["scene_hash"] == long.hash()
+
+
+def test_a_run_continues_only_on_its_own_grid_and_physics(tmp_path):
+    short = Scene(**{**QUICK, "t_end": 1e2, "n_samples": 9})
+    ck = tmp_path / "ck.npz"
+    run_scene(short, checkpoint=ck)
+    off_grid = short.replace(t_end=1e3, n_samples=12)       # another spacing
+    assert "not the first" in off_grid.continuation_problem(short)
+    with pytest.raises(ValueError, match="another scene.*keep its spacing"):
+        run_scene(off_grid, checkpoint=ck, resume=True)
+    other = short.replace(t_end=1e3, n_samples=13, delta=1e-3)
+    assert "delta" in other.continuation_problem(short)
+    with pytest.raises(ValueError, match=r"another scene.*differs in delta \(0.0001 there"):
+        run_scene(other, checkpoint=ck, resume=True)
+    shorter = short.replace(t_end=10 ** 1.5, n_samples=7)   # a prefix of it, not a sequel
+    assert shorter.continuation_problem(short) is not None
+
+
 def test_derived_collision_rate():
     series = {"collisions": np.array([0, 10, 30]), "moving": np.array([4, 10, 20]),
               "radius": np.array([1.0, 2.0, 4.0]), "delta_rule": np.array([0, 1, 3])}
