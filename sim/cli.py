@@ -28,7 +28,11 @@ def register(sub) -> None:
     p.add_argument("--checkpoint", default=None, metavar="CK.npz",
                    help="checkpoint file (single seed only); an existing one needs "
                    "--resume (continue it) or --force (start over)")
-    p.add_argument("--resume", action="store_true", help="continue from --checkpoint")
+    p.add_argument("--resume", action="store_true",
+                   help="continue from --checkpoint; the checkpoint of a finished run "
+                   "continues it to SCENE's later t_end when SCENE differs from its "
+                   "scene only in name, seeds, t_end and n_samples and samples the same "
+                   "log grid further on")
     p.add_argument("--checkpoint-every", type=float, default=60.0, metavar="SECONDS",
                    help="wall seconds between checkpoints (default 60)")
     p.add_argument("--force", action="store_true",
