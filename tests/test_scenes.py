@@ -403,3 +403,27 @@ def test_hopped_particles_leave_energy_and_moving_counts():
     assert obs["moving"] == live_moving
     live = ~e.view.flag("removed")
     assert obs["energy"] == pytest.approx(0.5 * np.sum(e.velocities[live] ** 2), rel=1e-12)
+
+def test_cli_continues_a_finished_run_and_refuses_another_grid_in_one_line(tmp_path):
+    short = Scene(**{**QUICK, "t_end": 1e2, "n_samples": 9})
+    files = {}
+    for name, s in (("short", short), ("long", short.replace(t_end=1e3, n_samples=13)),
+                    ("off", short.replace(t_end=1e3, n_samples=12))):
+        files[name] = tmp_path / f"{name}.toml"
+        s.save(files[name])
+    ck = tmp_path / "ck.npz"
+
+    def simulate(name, *extra):
+        return subprocess.run([sys.executable, "-m", "shock_cli", "simulate",
+                               str(files[name]), "-o", str(tmp_path / f"{name}.npz"),
+                               "--checkpoint", str(ck), "-q", *extra],
+                              capture_output=True, text=True)
+    assert simulate("short").returncode == 0
+    r = simulate("off", "--resume")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "keep its spacing" in r.stderr and "Traceback" not in r.stderr
+    r = simulate("long", "--resume")
+    assert r.returncode == 0, r.stderr
+    arrays, meta = read_result(tmp_path / "long.npz")
+    assert len(arrays["t"]) == 13 and meta["status"] == "complete"
+    assert meta["runs"][0]["continued_from"]["t_end"] == 1e2
