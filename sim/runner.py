@@ -9,6 +9,7 @@ import json
 import os
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -78,14 +79,16 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     series = {k: [] for k in names}
     snapshots = []
     start = 0
-    wall_before = 0.0           # None: resumed from a checkpoint that did not record it
+    wall_before, cost_complete = 0.0, True
     if loaded is not None:
-        start, series, snapshots, state, wall_before, continued = loaded
-        eng.load_state_dict(state)
+        start, series, snapshots = loaded.next_sample, loaded.series, loaded.snapshots
+        eng.load_state_dict(loaded.state)
+        wall_before, cost_complete = loaded.wall_s or 0.0, loaded.cost_complete
 
     def wall_so_far():
-        """Wall seconds of this run over all its processes (each includes its build)."""
-        return (wall_before or 0.0) + time.perf_counter() - t_wall0
+        """Wall seconds of this run over all its processes (each includes its build);
+        with cost_complete False, an earlier process is missing from it."""
+        return wall_before + time.perf_counter() - t_wall0
     snap_set = set(scene.snapshot_times)
     bar = None
     if progress is True:
@@ -143,7 +146,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
                 check_cost(ts)
             if checkpoint is not None and time.perf_counter() - last_ck > checkpoint_every:
                 write_checkpoint(checkpoint, scene, seed, eng, k + 1, series, snapshots,
-                                 wall_so_far())
+                                 wall_so_far(), cost_complete)
                 last_ck = time.perf_counter()
         else:
             k = len(times)
@@ -159,7 +162,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     n_done = len(series[names[0]]) if names else k
     if checkpoint is not None and stopped is None:
         write_checkpoint(checkpoint, scene, seed, eng, n_done, series, snapshots,
-                         wall_so_far())
+                         wall_so_far(), cost_complete)
     meta = {
         "scene": scene.to_dict(), "scene_hash": scene.hash(), "seed": seed,
         "version": VERSION, "status": status, "units": UNITS,
@@ -170,11 +173,12 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         "invalid_events": eng.counter("invalid"), "cell_crossings": eng.counter("crossings"),
         **system.info,
     }
-    if loaded is not None and loaded[5] is not None:
-        meta["continued_from"] = loaded[5]
-    if wall_before is None:
+    if loaded is not None and loaded.continued is not None:
+        meta["continued_from"] = loaded.continued
+    if not cost_complete:
         meta["wall_time_note"] = ("resumed from a checkpoint that did not record its cost: "
-                                  "wall_time_s counts the last process only")
+                                  "wall_time_s misses the processes before it (a lower "
+                                  "bound)")
     if stopped is not None:
         meta["stop"] = str(stopped)
     result = RunResult(t=times[:n_done],
@@ -186,10 +190,24 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     return result
 
 
-def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wall_s=None):
+class Checkpoint(NamedTuple):
+    """What :func:`read_checkpoint` reads back (wall_s in wall seconds)."""
+    next_sample: int
+    series: dict
+    snapshots: list
+    state: dict
+    wall_s: float | None
+    continued: dict | None
+    cost_complete: bool
+
+
+def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wall_s=None,
+                     cost_complete=True):
     """The engine's state, the series and snapshots so far, where to continue, and
     `wall_s`, the wall seconds the run has cost so far over all its processes (so that a
-    resumed run reports its whole cost)."""
+    resumed run reports its whole cost); cost_complete False says that `wall_s` misses
+    an earlier process (one resumed from a checkpoint that did not record its cost), so
+    that every later resume says so too."""
     d = eng.state_dict()
     for k, v in series.items():
         d[f"series_{k}"] = np.asarray(v)
@@ -199,17 +217,19 @@ def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wal
             "version": VERSION}
     if wall_s is not None:
         meta["wall_time_s"] = float(wall_s)
+        if not cost_complete:
+            meta["wall_time_complete"] = False
     d["meta_json"] = np.array(json.dumps(meta))
     atomic_savez(path, d, compressed=False)
 
 
 def read_checkpoint(path, scene, seed):
-    """(next sample, series, snapshots, engine state, wall seconds so far, continued) of
-    a checkpoint of `scene`/`seed`; the wall seconds are None for a checkpoint that did not
-    record them. The checkpoint may also be of a shorter run of the same system
-    (:meth:`Scene.continuation_problem`: only name, seeds, t_end and n_samples differ and
-    its sample times come first in this scene's); `continued` is then {"scene_hash",
-    "t_end"} of that run, else None."""
+    """The :class:`Checkpoint` at `path` of `scene`/`seed`: wall_s is None for a
+    checkpoint that did not record its cost, and cost_complete False when wall_s is
+    missing or misses an earlier process. The checkpoint may also be of a shorter run of
+    the same system (:meth:`Scene.continuation_problem`: only name, seeds, t_end and
+    n_samples differ and its sample times come first in this scene's); `continued` is
+    then {"scene_hash", "t_end"} of that run, else None."""
     if Path(path).is_dir():
         raise InputError(f"checkpoint {path} is a folder, not a file")
     if not is_npz(path):
@@ -245,8 +265,9 @@ def read_checkpoint(path, scene, seed):
             series = {k: list(ck[f"series_{k}"]) for k in scene.observables}
             snaps = unpack_snapshots({k: ck[k] for k in files if k.startswith("snapshot")})
             wall = meta.get("wall_time_s")
-            return int(meta["next_sample"]), series, snaps, state, \
-                (None if wall is None else float(wall)), continued
+            return Checkpoint(int(meta["next_sample"]), series, snaps, state,
+                              None if wall is None else float(wall), continued,
+                              wall is not None and meta.get("wall_time_complete", True))
     except InputError:
         raise
     except (ValueError, OSError, EOFError, KeyError) as exc:

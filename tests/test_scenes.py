@@ -168,9 +168,17 @@ def test_a_resumed_run_reports_the_cost_of_all_its_processes(tmp_path):
     meta.pop("wall_time_s")
     d["meta_json"] = np.array(json.dumps(meta))
     np.savez(ck2, **d)
-    assert read_checkpoint(ck2, s, 4)[4] is None
-    again = run_scene(s, checkpoint=ck2, resume=True)
-    assert "last process only" in again.meta["wall_time_note"]
+    assert read_checkpoint(ck2, s, 4).wall_s is None
+    assert not read_checkpoint(ck2, s, 4).cost_complete
+    again = run_scene(s, checkpoint=ck2, resume=True, stop_after_samples=10)
+    assert "misses the processes before it" in again.meta["wall_time_note"]
+    # its own checkpoint records a cost, but one that misses the first process: the
+    # next resume still says so
+    assert read_checkpoint(ck2, s, 4).wall_s > 0
+    assert not read_checkpoint(ck2, s, 4).cost_complete
+    last = run_scene(s, checkpoint=ck2, resume=True)
+    assert last.meta["status"] == "complete"
+    assert "misses the processes before it" in last.meta["wall_time_note"]
 
 
 def test_resume_refuses_another_scene(tmp_path):
