@@ -2,11 +2,13 @@
 momentum is conserved grows as t^(1/(d+1)) = t^(1/4); a shell pushed by an adiabatic
 hot core as t^(2/(d+4)) = t^(2/7). Local exponents of R (mean, rms and front radius) and
 of P per half decade, for delta = 1e-4, 1e-5, 1e-6 and viscoelastic spheres (L = 120 to
-3e4 t_c) and delta = 1e-6 at L = 200 to 1e5 t_c, with the momentum budget's shares."""
+3e4 t_c) and delta = 1e-6 at L = 200 to 3.2e5 t_c, with the momentum budget's shares."""
 from __future__ import annotations
 
 import numpy as np
 
+import fitting
+from shockbase.errors import InputError
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import Figure, FigureData, Variant, fmt
@@ -14,6 +16,22 @@ from ..style import COLORS, T_LABEL, axes_for
 from . import _late
 
 MID = {"box": 120.0, "t_end": 3e4, "seeds": (1, 2), "n_samples": 37}
+LEVEL = 1e4     # beta's trend is tested on windows from here on (where it stops falling)
+C1_2D = 1.1     # 2D's measured decay rate of beta (figure 9), the yardstick of that test
+
+
+def _trend_row(b):
+    """The decay test (fitting.decay_test) of the local exponents `b` of P on the windows
+    from LEVEL on, as a report row; None with fewer than three such windows."""
+    late = b.t >= LEVEL
+    if late.sum() < 3:
+        return None
+    try:
+        d = fitting.decay_test(b.t[late], b.slope[late], b.err[late])
+    except InputError:
+        return None
+    return (f"c1 = {fmt(d.c1, d.c1_err)}: {d.z_const:+.1f} sigma from a constant beta, "
+            f"{(d.c1 - C1_2D) / d.c1_err:+.1f} sigma from 2D's rate ({d.dof + 1} windows)")
 
 
 class Late3DFigure(Figure):
@@ -31,10 +49,11 @@ class Late3DFigure(Figure):
         Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
                 paper=MID),
-        # the same half a decade further (3.06 M spheres, R_front(1e5) = 58 < 0.4 L;
-        # about 20 one-core minutes a seed here)
+        # the same a decade further (3.06 M spheres; R_front(3.2e5) = 78 < 0.4 L): run to
+        # 1e5 t_c (8 samples a decade), then continued on the same grid (sim.runner);
+        # about 50 one-core minutes a seed here
         Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
-                paper={"box": 200.0, "t_end": 1e5, "seeds": (1, 2, 3), "n_samples": 41}),
+                paper={"box": 200.0, "t_end": 10 ** 5.5, "seeds": (1, 2, 3), "n_samples": 45}),
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"t_end": 1e3, "n_samples": 25}, paper=MID),
     )
@@ -54,6 +73,12 @@ class Late3DFigure(Figure):
                 name = {"alpha": "alpha of the mean R", "alpharms": "alpha of R_rms",
                         "alphaf": "alpha of R_front", "beta": "beta of P"}[pre]
                 numbers[f"{lab}: {name} per half decade"] = _late.fmt_slopes(sl)
+                if pre == "beta":
+                    row = _trend_row(sl)
+                    if row is not None:
+                        numbers[f"{lab}: 1/beta = c0 + c1 ln t on windows from "
+                                f"{LEVEL:g} t_c (constant beta: c1 = 0; decaying as in "
+                                f"2D: c1 = {C1_2D})"] = row
             t = ens.t
             i1 = int(np.searchsorted(t, t_end, side="right")) - 1      # last clean sample
             speed = _late.front_speed_over_delta(ens)

@@ -16,8 +16,10 @@ from . import _late
 BIG = {"box": 3500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 57}
 # the paper's scene (data/scenes/paper.toml): L = 1000 to 1e6 t_c, 10 samples per decade
 PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
-# the smaller delta and the viscoelastic law cost ~3x more collisions: to 3e5 t_c
-PAPER_SHORT = {"box": 1000.0, "t_end": 3e5, "n_samples": 56}
+# the smaller delta and the viscoelastic law cost ~3x more collisions. They ran to
+# 3e5 t_c (56 samples) and were then continued three samples further on the same grid
+# (sim.runner), to 6.0e5 t_c, where the front (~380) is still below 0.4 L
+PAPER_SHORT = {"box": 1000.0, "t_end": 10 ** (np.log10(3e5) * 58 / 55), "n_samples": 59}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
 
 
