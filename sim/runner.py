@@ -51,8 +51,9 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         and at the end; with resume=True an existing checkpoint is continued, and the
         continued run is bit-identical to an uninterrupted one. The checkpoint of a
         finished shorter run of the same system continues it to this scene's t_end
-        (:func:`read_checkpoint`; meta["continued_from"] names that run). The checkpoint is read
-        and checked (scene, seed) before the system is built.
+        (:func:`read_checkpoint`; meta["continued_from"] names that run; the samples
+        taken keep their times). The checkpoint is read and checked (scene, seed)
+        before the system is built.
     stop_after_samples : stop (as if interrupted) after this many samples (for tests).
 
     A KeyboardInterrupt stops the run between compiled chunks; the result then has
@@ -80,9 +81,13 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     snapshots = []
     start = 0
     wall_before, cost_complete = 0.0, True
+    continued = loaded.continued if loaded is not None else None
     if loaded is not None:
         start, series, snapshots = loaded.next_sample, loaded.series, loaded.snapshots
         eng.load_state_dict(loaded.state)
+        # the times the samples so far were taken at, to the bit: a continued run's
+        # longer grid may differ from them in the last place
+        times[:start] = loaded.times_done
         wall_before, cost_complete = loaded.wall_s or 0.0, loaded.cost_complete
 
     def wall_so_far():
@@ -146,7 +151,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
                 check_cost(ts)
             if checkpoint is not None and time.perf_counter() - last_ck > checkpoint_every:
                 write_checkpoint(checkpoint, scene, seed, eng, k + 1, series, snapshots,
-                                 wall_so_far(), cost_complete)
+                                 wall_so_far(), cost_complete, times, continued)
                 last_ck = time.perf_counter()
         else:
             k = len(times)
@@ -162,7 +167,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     n_done = len(series[names[0]]) if names else k
     if checkpoint is not None and stopped is None:
         write_checkpoint(checkpoint, scene, seed, eng, n_done, series, snapshots,
-                         wall_so_far(), cost_complete)
+                         wall_so_far(), cost_complete, times, continued)
     meta = {
         "scene": scene.to_dict(), "scene_hash": scene.hash(), "seed": seed,
         "version": VERSION, "status": status, "units": UNITS,
@@ -173,8 +178,8 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         "invalid_events": eng.counter("invalid"), "cell_crossings": eng.counter("crossings"),
         **system.info,
     }
-    if loaded is not None and loaded.continued is not None:
-        meta["continued_from"] = loaded.continued
+    if continued is not None:
+        meta["continued_from"] = continued
     if not cost_complete:
         meta["wall_time_note"] = ("resumed from a checkpoint that did not record its cost: "
                                   "wall_time_s misses the processes before it (a lower "
@@ -199,16 +204,21 @@ class Checkpoint(NamedTuple):
     wall_s: float | None
     continued: dict | None
     cost_complete: bool
+    times_done: np.ndarray          # the sample times (t_c) of the samples so far
 
 
 def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wall_s=None,
-                     cost_complete=True):
+                     cost_complete=True, times=None, continued=None):
     """The engine's state, the series and snapshots so far, where to continue, and
     `wall_s`, the wall seconds the run has cost so far over all its processes (so that a
     resumed run reports its whole cost); cost_complete False says that `wall_s` misses
     an earlier process (one resumed from a checkpoint that did not record its cost), so
-    that every later resume says so too."""
+    that every later resume says so too. `times`: the sample times in t_c the run uses
+    (default the scene's); the first `next_sample` are stored. `continued`: the shorter
+    run this one continues, kept for every later resume."""
     d = eng.state_dict()
+    d["times_done"] = np.asarray(sample_times(scene) if times is None else times,
+                                 float)[:next_sample]
     for k, v in series.items():
         d[f"series_{k}"] = np.asarray(v)
     d.update(pack_snapshots(snapshots))
@@ -219,6 +229,8 @@ def write_checkpoint(path, scene, seed, eng, next_sample, series, snapshots, wal
         meta["wall_time_s"] = float(wall_s)
         if not cost_complete:
             meta["wall_time_complete"] = False
+    if continued is not None:
+        meta["continued_from"] = dict(continued)
     d["meta_json"] = np.array(json.dumps(meta))
     atomic_savez(path, d, compressed=False)
 
@@ -227,9 +239,10 @@ def read_checkpoint(path, scene, seed):
     """The :class:`Checkpoint` at `path` of `scene`/`seed`: wall_s is None for a
     checkpoint that did not record its cost, and cost_complete False when wall_s is
     missing or misses an earlier process. The checkpoint may also be of a shorter run of
-    the same system (:meth:`Scene.continuation_problem`: only name, seeds, t_end and
-    n_samples differ and its sample times come first in this scene's); `continued` is
-    then {"scene_hash", "t_end"} of that run, else None."""
+    the same system (:meth:`Scene.continuation_problem`: only name, seeds, t_end,
+    n_samples and snapshots after its t_end differ, and its sample times come first in
+    this scene's); `continued` is then {"scene_hash", "t_end"} of that run (also when
+    the checkpoint is of a continuation already), else None."""
     if Path(path).is_dir():
         raise InputError(f"checkpoint {path} is a folder, not a file")
     if not is_npz(path):
@@ -250,24 +263,32 @@ def read_checkpoint(path, scene, seed):
             whose = f"(scene {meta['scene'].get('name')!r}, seed {meta['seed']})"
             if int(meta["seed"]) != int(seed):
                 raise InputError(f"checkpoint {path} belongs to another scene or seed {whose}")
-            continued = None
+            continued = meta.get("continued_from")
+            earlier = scene
             if meta["scene_hash"] != scene.hash():
                 try:
-                    why = scene.continuation_problem(Scene.from_dict(meta["scene"]))
+                    earlier = Scene.from_dict(meta["scene"])
+                    why = scene.continuation_problem(earlier)
                 except InputError as exc:
                     why = f"its scene is not readable here ({exc})"
                 if why is not None:
                     raise InputError(f"checkpoint {path} belongs to another scene or seed "
                                      f"{whose}: {why}")
-                continued = {"scene_hash": meta["scene_hash"],
-                             "t_end": float(meta["scene"]["t_end"])}
+                if (earlier.t_end, earlier.n_samples) != (scene.t_end, scene.n_samples):
+                    continued = {"scene_hash": meta["scene_hash"],
+                                 "t_end": float(earlier.t_end)}
+            n_next = int(meta["next_sample"])
+            # checkpoints before times_done: the samples were taken on their own scene's grid
+            done = (ck["times_done"] if "times_done" in files
+                    else sample_times(earlier)[:n_next])
             state = {k: ck[k] for k in files if k.startswith(("state.", "engine_"))}
             series = {k: list(ck[f"series_{k}"]) for k in scene.observables}
             snaps = unpack_snapshots({k: ck[k] for k in files if k.startswith("snapshot")})
             wall = meta.get("wall_time_s")
-            return Checkpoint(int(meta["next_sample"]), series, snaps, state,
+            return Checkpoint(n_next, series, snaps, state,
                               None if wall is None else float(wall), continued,
-                              wall is not None and meta.get("wall_time_complete", True))
+                              wall is not None and meta.get("wall_time_complete", True),
+                              np.asarray(done, float))
     except InputError:
         raise
     except (ValueError, OSError, EOFError, KeyError) as exc:

@@ -175,18 +175,27 @@ class Scene:
 
     # what a run may change when it is continued to a later t_end (sim.runner): what the
     # physics depends on stays, only the bookkeeping and the sampling's far end change
-    CONTINUABLE = ("name", "seeds", "t_end", "n_samples")
+    CONTINUABLE = ("name", "seeds", "t_end", "n_samples", "snapshot_times")
 
     def continuation_problem(self, earlier: "Scene") -> str | None:
         """Why a run of `earlier` cannot be continued as a run of this scene, or None when
-        it can: every field but name, seeds, t_end and n_samples is the same, and the
-        sample times of `earlier` (t_c) are the first sample times of this scene (to
-        1e-12 relative), i.e. this scene samples the same log-spaced grid further on."""
+        it can: every field but name, seeds, t_end, n_samples and snapshot_times is the
+        same, this scene's snapshot times up to earlier.t_end are the earlier ones, and
+        the sample times of `earlier` (t_c) are the first sample times of this scene (to
+        1e-12 relative; the run keeps the times it sampled at), i.e. this scene samples
+        the same log-spaced grid further on."""
         mine, theirs = self.to_dict(), earlier.to_dict()
         differ = [k for k in mine if k not in self.CONTINUABLE and mine[k] != theirs[k]]
         if differ:
             return "it differs in " + ", ".join(
                 f"{k} ({theirs[k]!r} there, {mine[k]!r} here)" for k in differ)
+        if self.t_end < earlier.t_end:
+            return (f"its run goes to t_end = {earlier.t_end:g}, further than this scene's "
+                    f"{self.t_end:g}; a run is continued, not shortened")
+        snaps = sorted(t for t in self.snapshot_times if t <= earlier.t_end)
+        if snaps != sorted(earlier.snapshot_times):
+            return (f"its snapshot times {sorted(earlier.snapshot_times)} are not this "
+                    f"scene's up to its t_end ({snaps}); only later snapshots may be added")
         from .schedule import sample_times
 
         old, new = sample_times(earlier), sample_times(self)

@@ -220,7 +220,47 @@ def test_a_run_continues_only_on_its_own_grid_and_physics(tmp_path):
     with pytest.raises(ValueError, match=r"another scene.*differs in delta \(0.0001 there"):
         run_scene(other, checkpoint=ck, resume=True)
     shorter = short.replace(t_end=10 ** 1.5, n_samples=7)   # a prefix of it, not a sequel
-    assert shorter.continuation_problem(short) is not None
+    with pytest.raises(ValueError, match="continued, not shortened"):
+        run_scene(shorter, checkpoint=ck, resume=True)
+    moved = short.replace(t_end=1e3, n_samples=13, snapshot_times=(50.0,))
+    assert "only later snapshots" in moved.continuation_problem(short)
+
+
+def test_a_continued_hopping_run_with_a_later_snapshot_is_the_run_made_at_once(tmp_path):
+    # an effect with state of its own (removals, the test schedule) and a snapshot added
+    # beyond the first t_end; interrupted and resumed once more on the way
+    hop = dict(name="hop", box=100.0, phi=0.4, seeds=(1,),
+               observables=("radius", "moving", "removed"))       # as in test_effects
+    short = Scene(**hop, t_end=1e2, n_samples=9,
+                  effects={"hopping": {"kappa": 0.2, "every": 100, "scope": "system"}})
+    long = short.replace(t_end=1e3, n_samples=13, snapshot_times=(300.0,))
+    ck = tmp_path / "ck.npz"
+    run_scene(short, checkpoint=ck)
+    part = run_scene(long, checkpoint=ck, resume=True, stop_after_samples=11)
+    assert part.meta["status"] == "interrupted"
+    went_on = run_scene(long, checkpoint=ck, resume=True)
+    at_once = run_scene(long)
+    assert went_on.series["removed"][-1] > 0
+    for k in at_once.series:
+        np.testing.assert_array_equal(went_on.series[k], at_once.series[k], err_msg=k)
+    np.testing.assert_array_equal(went_on.snapshots[0].positions,
+                                  at_once.snapshots[0].positions)
+    assert went_on.meta["continued_from"]["t_end"] == 1e2     # kept through the resume
+
+
+def test_a_continued_run_keeps_the_times_it_sampled_at(tmp_path):
+    # a grid whose longer version differs from the shorter one in the last place
+    short = Scene(**{**QUICK, "t_end": 3e2, "n_samples": 10})
+    long = short.replace(t_end=10 ** (np.log10(3e2) * 12 / 9), n_samples=13)
+    assert long.continuation_problem(short) is None
+    ck = tmp_path / "ck.npz"
+    first = run_scene(short, checkpoint=ck)
+    went_on = run_scene(long, checkpoint=ck, resume=True)
+    np.testing.assert_array_equal(went_on.t[:10], first.t)
+    np.testing.assert_array_equal(went_on.t[:10], sample_times(short))
+    np.testing.assert_allclose(went_on.t, sample_times(long), rtol=1e-12)
+    for k in first.series:
+        np.testing.assert_array_equal(went_on.series[k][:10], first.series[k], err_msg=k)
 
 
 def test_derived_collision_rate():

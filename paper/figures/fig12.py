@@ -30,8 +30,10 @@ def _trend_row(b):
         d = fitting.decay_test(b.t[late], b.slope[late], b.err[late])
     except InputError:
         return None
-    return (f"c1 = {fmt(d.c1, d.c1_err)}: {d.z_const:+.1f} sigma from a constant beta, "
-            f"{(d.c1 - C1_2D) / d.c1_err:+.1f} sigma from 2D's rate ({d.dof + 1} windows)")
+    return (f"c1 = {fmt(d.c1, d.c1_err)}: {d.z_const:+.1f} sigma from a constant beta "
+            f"(chi2 {d.chi2_const:.3g}, {d.dof} dof), {(d.c1 - C1_2D) / d.c1_err:+.1f} sigma "
+            f"from 2D's rate; beta from {b.slope[late][0]:.4f} to {b.slope[late][-1]:.4f} "
+            f"over {late.sum()} windows")
 
 
 class Late3DFigure(Figure):
