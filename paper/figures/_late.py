@@ -5,11 +5,22 @@ from __future__ import annotations
 import numpy as np
 
 import fitting
+from shockbase.errors import InputError
 
 from ..figure import PERIODIC_FRACTION
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
+
+
+def decay(b, window):
+    """fitting.decay_test (1/beta = c0 + c1 ln t) of the local exponents `b` (from
+    :func:`exponents`) in the windows `window` (a mask); None when fewer than three of
+    them are positive."""
+    try:
+        return fitting.decay_test(b.t[window], b.slope[window], b.err[window])
+    except InputError:
+        return None
 
 
 def front_speed_over_delta(ens):

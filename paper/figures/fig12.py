@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 
-import fitting
-from shockbase.errors import InputError
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import Figure, FigureData, Variant, fmt
@@ -22,13 +20,10 @@ C1_2D = 1.1     # 2D's measured decay rate of beta (figure 9), the yardstick of 
 
 def _trend_row(b):
     """The decay test (fitting.decay_test) of the local exponents `b` of P on the windows
-    from LEVEL on, as a report row; None with fewer than three such windows."""
+    from LEVEL on, as a report row; None with fewer than three such positive ones."""
     late = b.t >= LEVEL
-    if late.sum() < 3:
-        return None
-    try:
-        d = fitting.decay_test(b.t[late], b.slope[late], b.err[late])
-    except InputError:
+    d = _late.decay(b, late)
+    if d is None:
         return None
     return (f"c1 = {fmt(d.c1, d.c1_err)}: {d.z_const:+.1f} sigma from a constant beta "
             f"(chi2 {d.chi2_const:.3g}, {d.dof} dof), {(d.c1 - C1_2D) / d.c1_err:+.1f} sigma "

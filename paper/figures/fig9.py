@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import numpy as np
 
-import fitting
-
 from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
@@ -26,9 +24,8 @@ LATE = 1e3          # the decay test and the late rows use t >= LATE (after the 
 def _decay_row(b, window):
     """The decay test of the local exponents `b` in the windows `window` (a mask), as a
     report row; None when fewer than three of them are positive."""
-    try:
-        d = fitting.decay_test(b.t[window], b.slope[window], b.err[window])
-    except ValueError:
+    d = _late.decay(b, window)
+    if d is None:
         return None
     return (f"c1 = {fmt(d.c1, d.c1_err)}; constant beta {d.z_const:+.1f} sigma away (chi2 "
             f"{d.chi2_const:.3g}), 1/(2 ln t) {d.z_log:+.1f} sigma (chi2 {d.chi2_log:.3g}), "
