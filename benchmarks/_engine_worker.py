@@ -101,18 +101,19 @@ def run_shock(spec):
     e = Engine(pos, vel, box, restitution=R_SHOCK, delta=spec.get("delta", DELTA), **kw)
     build = time.perf_counter() - w0
     decades = []
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     prev = counters(e)
     t = 10.0
     while t <= spec["t_end"] * 1.0001:
         e.run_until(t * t_c)
-        now = time.perf_counter()
+        now, cnow = time.perf_counter(), time.process_time()
         c = counters(e)
-        decades.append({"t": t, "wall_s": now - t0, **{k: c[k] - prev[k] for k in COUNTERS},
-                        "moving": e.counter("moving")})
-        prev, t0 = c, now
+        decades.append({"t": t, "wall_s": now - t0, "cpu_s": cnow - c0,
+                        **{k: c[k] - prev[k] for k in COUNTERS}, "moving": e.counter("moving")})
+        prev, t0, c0 = c, now, cnow
         t *= 10.0
-    out = {"wall_s": sum(d["wall_s"] for d in decades), "build_s": build,
+    out = {"wall_s": sum(d["wall_s"] for d in decades),
+           "cpu_s": sum(d["cpu_s"] for d in decades), "build_s": build,
            "decades": decades, **counters(e), "n": len(pos),
            "bytes_per_particle": getattr(e, "state_bytes_per_particle", None)}
     if spec.get("hopping"):

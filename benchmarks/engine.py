@@ -2,7 +2,8 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,paper,order,ambient,big,hopping,counts] [--out FILE]
+                                [--cases gas,paper,order,ambient,big,hopping,counts]
+                                [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
 core, alternating between the engines, so load and cache state hit them alike:
@@ -23,6 +24,8 @@ core, alternating between the engines, so load and cache state hit them alike:
   a window of 2e7 collisions after 20 t_c) against the elastic gas of the same N;
 * big: the shock at L = 3000 (2.3 M disks) to 1e7 t_c: its cost per collision in its
   last decade against the L = 1000 scene's last decade (minutes);
+* --pair CPU2 (order, big): the two sides run at the same time, one on each core, so a
+  busy machine slows both alike; ratios are taken pair by pair;
 * hopping: the paper's hopping schedule (all moving particles tested every 100
   collisions; v0 = 10, L = 1250, to 2e6 t_c) against the baseline.
 
@@ -50,15 +53,31 @@ CPU = "0"
 
 
 # ---- running one measurement ------------------------------------------------------------
-def worker(spec: dict, src: Path | None = None) -> dict:
-    """Run one case with the engine of `src` (a checkout; None: this tree)."""
+def start(spec: dict, src: Path | None = None, cpu: str | None = None) -> subprocess.Popen:
+    """Start one case with the engine of `src` (a checkout; None: this tree) on `cpu`."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(src if src is not None else ROOT)
-    cmd = ["taskset", "-c", CPU, sys.executable, str(WORKER), json.dumps(spec)]
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=tempfile.gettempdir())
-    if r.returncode != 0:
-        raise RuntimeError(f"worker failed for {spec}: {r.stderr[-2000:]}")
-    return json.loads(r.stdout.strip().splitlines()[-1])
+    cmd = ["taskset", "-c", cpu or CPU, sys.executable, str(WORKER), json.dumps(spec)]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, cwd=tempfile.gettempdir())
+
+
+def finish(p: subprocess.Popen) -> dict:
+    stdout, stderr = p.communicate()
+    if p.returncode != 0:
+        raise RuntimeError(f"worker failed for {p.args[-1]}: {stderr[-2000:]}")
+    return json.loads(stdout.strip().splitlines()[-1])
+
+
+def worker(spec: dict, src: Path | None = None, cpu: str | None = None) -> dict:
+    """Run one case with the engine of `src` (a checkout; None: this tree)."""
+    return finish(start(spec, src, cpu))
+
+
+def together(*jobs: tuple[dict, str]) -> list[dict]:
+    """Run (spec, cpu) pairs at the same time, one process per core, so that each
+    measurement shares the machine with the other (the --pair mode)."""
+    return [finish(p) for p in [start(spec, cpu=cpu) for spec, cpu in jobs]]
 
 
 def c2d(binary: str, n: int, collisions: float) -> dict:
@@ -198,16 +217,26 @@ def case_paper(args, out):
 
 
 def case_order(args, out):
-    """Morton-ordered against randomly ordered input, alternating, best of --repeats each:
-    the engine orders the particles itself, so both runs compute the same trajectory and
-    any difference is the machine's (identical runs here differ by up to 20 %)."""
+    """Morton-ordered against randomly ordered input: the engine orders the particles
+    itself, so both runs compute the same trajectory and any difference is the machine's
+    (identical runs here differ by up to 20 %). One core: alternating, best of --repeats
+    each. With --pair: both at once, one on each core, then swapped, so that each pair
+    of runs shares the same machine; the ratio is taken pair by pair."""
     t_end = 1e5 if args.quick else 1e6
+    spec = {"case": "shock", "box": 1000.0, "t_end": t_end}
+    morton, random = dict(spec, fingerprint=True), dict(spec, shuffle=True)
     runs = {"morton": [], "random": []}
+    pairs = []
     for _ in range(max(1, args.repeats)):
-        runs["morton"].append(worker({"case": "shock", "box": 1000.0, "t_end": t_end,
-                                      "fingerprint": True}))
-        runs["random"].append(worker({"case": "shock", "box": 1000.0, "t_end": t_end,
-                                      "shuffle": True}))
+        if args.pair:
+            for a, b in ((CPU, args.pair), (args.pair, CPU)):
+                m, r = together((morton, a), (random, b))
+                runs["morton"].append(m)
+                runs["random"].append(r)
+                pairs.append((r["wall_s"] / m["wall_s"], r["cpu_s"] / m["cpu_s"]))
+        else:
+            runs["morton"].append(worker(morton))
+            runs["random"].append(worker(random))
     a, b = (min(runs[k], key=lambda r: r["wall_s"]) for k in ("morton", "random"))
     out["order"] = runs
     same = all(r["collisions"] == a["collisions"] and
@@ -215,11 +244,19 @@ def case_order(args, out):
                for r in runs["morton"] + runs["random"])
     spread = {k: max(r["wall_s"] for r in v) / min(r["wall_s"] for r in v)
               for k, v in runs.items()}
-    return (f"Random input order / Morton input order (best of {len(runs['morton'])} each, "
-            f"alternating): {b['wall_s'] / a['wall_s']:.3f} ({b['wall_s']:.1f} s / "
+    text = (f"Random input order / Morton input order (best of {len(runs['morton'])} each): "
+            f"{b['wall_s'] / a['wall_s']:.3f} ({b['wall_s']:.1f} s / "
             f"{a['wall_s']:.1f} s); slowest / fastest of the same case: "
             f"{spread['morton']:.2f} (Morton), {spread['random']:.2f} (random); same "
             f"collisions and positions (returned in the caller's order) in every run: {same}.")
+    if pairs:
+        gm = [math.exp(sum(math.log(p[i]) for p in pairs) / len(pairs)) for i in (0, 1)]
+        text += (f" Run at the same time on cores {CPU} and {args.pair} (swapped every "
+                 f"other pair), random / Morton pair by pair: wall "
+                 f"{', '.join(f'{p[0]:.3f}' for p in pairs)} (geometric mean {gm[0]:.3f}); "
+                 f"CPU time {', '.join(f'{p[1]:.3f}' for p in pairs)} (geometric mean "
+                 f"{gm[1]:.3f}).")
+    return text
 
 
 def case_ambient(args, out):
@@ -240,22 +277,48 @@ def case_ambient(args, out):
 
 
 def case_big(args, out):
+    """The shock at L = 3000 against the L = 1000 scene, each in its last decade. With
+    --pair the L = 1000 scene runs again and again on the other core while the big one
+    runs, so every reference shares the machine with the big run and the big run with a
+    reference (the last reference, which outlives the big run, is dropped)."""
     t_end = 1e6 if args.quick else 1e7
-    r = worker({"case": "shock", "box": 3000.0, "t_end": t_end})
-    p = out.get("paper", {}).get("this") or worker({"case": "shock", "box": 1000.0,
-                                                     "t_end": 1e6})
-    lb, lp = r["decades"][-1], p["decades"][-1]
-    cb = lb["wall_s"] / lb["collisions"]
-    cp = lp["wall_s"] / lp["collisions"]
+    big = {"case": "shock", "box": 3000.0, "t_end": t_end}
+    small = {"case": "shock", "box": 1000.0, "t_end": 1e6}
+    if args.pair:
+        running = start(big)
+        refs = []
+        while running.poll() is None:
+            refs.append(worker(small, cpu=args.pair))
+        r = finish(running)
+        refs = refs[:-1] or refs
+    else:
+        r = worker(big)
+        refs = [out.get("paper", {}).get("this") or worker(small)]
+    lb = r["decades"][-1]
+    out["big"] = {"big": r, "references": refs}
+
+    def per_collision(d, key):
+        return d[key] / d["collisions"]
+
+    ratios = {key: sorted(per_collision(lb, key) / per_collision(p["decades"][-1], key)
+                          for p in refs) for key in ("wall_s", "cpu_s") if key in lb}
+    lp = min((p["decades"][-1] for p in refs), key=lambda d: per_collision(d, "wall_s"))
+    cb, cp = per_collision(lb, "wall_s"), per_collision(lp, "wall_s")
     eb, ep = lb["events"] / lb["collisions"], lp["events"] / lp["collisions"]
     xb, xp = (d["crossings"] / d["collisions"] for d in (lb, lp))
-    out["big"] = r
-    return (f"L = 3000 ({r['n']} disks) to {t_end:.0e} t_c: {r['wall_s']:.0f} s, "
+    text = (f"L = 3000 ({r['n']} disks) to {t_end:.0e} t_c: {r['wall_s']:.0f} s, "
             f"{r['collisions']:.3g} collisions; last decade {lb['collisions'] / lb['wall_s'] / 1e6:.3f} "
             f"M coll/s with {lb['moving']} moving, against {lp['collisions'] / lp['wall_s'] / 1e6:.3f} "
-            f"in the L = 1000 scene's last decade: cost per collision ratio {cb / cp:.2f}; "
-            f"events per collision {eb:.2f} against {ep:.2f} (cell crossings {xb:.2f} against "
-            f"{xp:.2f}), so cost per event ratio {cb / eb / (cp / ep):.2f}.")
+            f"in the L = 1000 scene's last decade (the fastest of {len(refs)}): cost per "
+            f"collision ratio {cb / cp:.2f}; events per collision {eb:.2f} against {ep:.2f} "
+            f"(cell crossings {xb:.2f} against {xp:.2f}), so cost per event ratio "
+            f"{cb / eb / (cp / ep):.2f}.")
+    if args.pair:
+        text += (f" Each of the {len(refs)} references ran on core {args.pair} while the big "
+                 f"run ran on core {CPU}; cost per collision ratio against each, by wall time "
+                 f"{', '.join(f'{x:.2f}' for x in ratios['wall_s'])}, by CPU time "
+                 f"{', '.join(f'{x:.2f}' for x in ratios.get('cpu_s', []))}.")
+    return text
 
 
 def case_hopping(args, out):
@@ -320,6 +383,9 @@ def main(argv=None) -> int:
                     help="comma-separated: " + ",".join(CASES))
     ap.add_argument("--repeats", type=int, default=2, help="runs per measurement (best kept)")
     ap.add_argument("--cpu", default="0", help="core to pin every measurement to")
+    ap.add_argument("--pair", default=None, metavar="CPU2",
+                    help="order and big: run the two sides at the same time, the second "
+                         "on this core, so both share the machine alike")
     ap.add_argument("--out", default=None, help="also write the report (markdown) here")
     args = ap.parse_args(argv)
     CPU = args.cpu
