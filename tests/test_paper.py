@@ -225,15 +225,19 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
 
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
-    R_front(1e7) = 1280 for delta = 1e-4), 3D at L = 120 and 200, the elastic blasts,
-    hopping to 1e7 t_c with both schedules; and every paper-scale variant of figures
-    9-13 has its complete ensemble bundled, with the scene's hash, so that --reuse
-    redraws them without running anything."""
+    R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
+    L = 120 and 200, the elastic blasts, hopping to 1e7 t_c with both schedules; and
+    every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
+    scene's hash, so that --reuse redraws them without running anything."""
     from paper.figure import bundled_ensemble_path
     from sim.results import read_result
 
-    long = [s for v, s in FIGURES[9].scenes("paper") if "long" in v.label]
-    assert all(s.box == 3500.0 and s.t_end == 1e7 for s in long)
+    long = {v.label: s for v, s in FIGURES[9].scenes("paper") if "long" in v.label}
+    assert long["delta = 1e-4, long"].box == 3500.0 and long["delta = 1e-4, long"].t_end == 1e7
+    # made to be continued to 1e7 t_c: the viscoelastic front (380 at 6e5 t_c in the
+    # L = 1000 runs, growing as t^0.343) would reach about 1000 there, below 0.4 L
+    visco = long["viscoelastic, long"]
+    assert 0.4 * visco.box > 380.0 * (1e7 / 6e5) ** 0.343 and visco.t_end == 1e6
     hop = [s for _, s in FIGURES[11].scenes("paper")]
     assert all(s.box >= 1500.0 and s.t_end == 1e7 for s in hop)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
