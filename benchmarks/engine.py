@@ -2,7 +2,7 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,paper,order,ambient,big,hopping,counts]
+                                [--cases gas,sizes,paper,order,ambient,big,hopping,counts]
                                 [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
@@ -15,6 +15,8 @@ core, alternating between the engines, so load and cache state hit them alike:
   `mdhdd` of l09rin/EDMD, Cylinder2D/harddisks.c, built outside this repository), with
   events, stale predictions and cell crossings per collision and the state's bytes per
   particle; the cost per collision at N = 1e5 over N = 1e4;
+* sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
+  over the last-level cache (where it steps up, and that the work does not);
 * counts: pair checks per collision (the diagnostics kernel, a separate run);
 * paper: the paper's shock scene (L = 1000, phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1) to
   1e6 t_c, decade by decade, this tree against the baseline;
@@ -177,6 +179,48 @@ def case_gas(args, out):
         text += "."
     out["gas"] = {str(k): v for k, v in res.items()}
     return text
+
+
+def l3_bytes() -> int | None:
+    """The last-level cache of core CPU (bytes), from sysfs; None where unknown."""
+    best_level, size = -1, None
+    for d in Path(f"/sys/devices/system/cpu/cpu{CPU}/cache").glob("index*"):
+        try:
+            level = int((d / "level").read_text())
+            text = (d / "size").read_text().strip()
+        except (OSError, ValueError):
+            continue
+        mult = {"K": 1024, "M": 1024 ** 2}.get(text[-1], 1)
+        if level > best_level:
+            best_level, size = level, int(text.rstrip("KM")) * mult
+    return size
+
+
+def case_sizes(args, out):
+    """Where the cost per collision steps up: the elastic gas at N between 1e4 and 1e5
+    (and beyond), with the state's size beside the last-level cache. The work per
+    collision (events, cell crossings) is printed to show that it does not change."""
+    ns = [10_000, 20_000, 40_000, 100_000] if args.quick else \
+        [10_000, 20_000, 30_000, 40_000, 50_000, 60_000, 80_000, 100_000, 200_000]
+    coll = 1e6 if args.quick else 2e6
+    l3 = l3_bytes()
+    rows, res = [], {}
+    for n in ns:
+        r = best([worker({"case": "gas", "n": n, "collisions": coll})
+                  for _ in range(args.repeats)])
+        res[n] = r
+        mib = n * r["bytes_per_particle"] / 2 ** 20
+        rows.append([f"{n:,}", f"{mib:.1f}", f"{n * r['bytes_per_particle'] / l3:.2f}"
+                     if l3 else "—", fmt(rate(r)),
+                     f"{rate(res[ns[0]]) / rate(r):.2f}",
+                     f"{r['events'] / r['collisions']:.3f}",
+                     f"{r['crossings'] / r['collisions']:.3f}"])
+    out["sizes"] = res
+    head = (f"Last-level cache: {l3 / 2 ** 20:.0f} MiB (shared by the cores that use it).\n\n"
+            if l3 else "")
+    return head + table(["N", "state (MiB)", "state / L3", "M coll/s",
+                         f"cost per collision / N = {ns[0]:.0e}", "events/coll",
+                         "crossings/coll"], rows)
 
 
 def case_counts(args, out):
@@ -350,8 +394,9 @@ def case_hopping(args, out):
     return text
 
 
-CASES = {"gas": case_gas, "counts": case_counts, "paper": case_paper, "order": case_order,
-         "ambient": case_ambient, "big": case_big, "hopping": case_hopping}
+CASES = {"gas": case_gas, "sizes": case_sizes, "counts": case_counts, "paper": case_paper,
+         "order": case_order, "ambient": case_ambient, "big": case_big,
+         "hopping": case_hopping}
 
 
 def machine() -> str:
