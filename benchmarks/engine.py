@@ -263,9 +263,10 @@ def case_paper(args, out):
 def case_order(args, out):
     """Morton-ordered against randomly ordered input: the engine orders the particles
     itself, so both runs compute the same trajectory and any difference is the machine's
-    (identical runs here differ by up to 20 %). One core: alternating, best of --repeats
-    each. With --pair: both at once, one on each core, then swapped, so that each pair
-    of runs shares the same machine; the ratio is taken pair by pair."""
+    (identical runs here took 61 to 102 s in one evening, docs/engine-benchmarks.md).
+    One core: alternating, best of --repeats each. With --pair: both at once, one on
+    each core, then swapped, so that each pair of runs shares the same machine; the
+    ratio is taken pair by pair."""
     t_end = 1e5 if args.quick else 1e6
     spec = {"case": "shock", "box": 1000.0, "t_end": t_end}
     morton, random = dict(spec, fingerprint=True), dict(spec, shuffle=True)
