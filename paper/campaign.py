@@ -68,12 +68,13 @@ def cost_table(folder) -> str:
     """A markdown table of the bundled ensembles in `folder`: particles, runs, t_end,
     collisions and one-core seconds per run (means over the runs, as recorded when they
     ran, over all the processes of a resumed run; ">=" where a run was resumed from a
-    checkpoint that did not record its cost) and the engine state's memory estimate per
-    run (sim.initial.memory_estimate)."""
+    checkpoint that did not record its cost) and the peak memory one run is estimated
+    to need, from its scene alone (sim.initial.memory_estimate: the engine state, exact,
+    plus the initial packing; not a measured peak)."""
     from sim.initial import memory_estimate
 
     rows = ["| ensemble | dim | L | particles | runs | t_end (t_c) | collisions per run | "
-            "one-core s per run | state memory per run (MB) |",
+            "one-core s per run | estimated peak memory per run (MB) |",
             "|:---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for p in sorted(Path(folder).glob("*.npz")):
         ens = load_ensemble(p)
