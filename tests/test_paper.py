@@ -234,10 +234,10 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
 
     long = {v.label: s for v, s in FIGURES[9].scenes("paper") if "long" in v.label}
     assert long["delta = 1e-4, long"].box == 3500.0 and long["delta = 1e-4, long"].t_end == 1e7
-    # made to be continued to 1e7 t_c: the viscoelastic front (380 at 6e5 t_c in the
-    # L = 1000 runs, growing as t^0.343) would reach about 1000 there, below 0.4 L
+    # the viscoelastic front (380 at 6e5 t_c in the L = 1000 runs, growing as t^0.343)
+    # reaches about 1000 by 1e7 t_c, below 0.4 L
     visco = long["viscoelastic, long"]
-    assert 0.4 * visco.box > 380.0 * (1e7 / 6e5) ** 0.343 and visco.t_end == 1e6
+    assert 0.4 * visco.box > 380.0 * (1e7 / 6e5) ** 0.343 and visco.t_end == 1e7
     hop = [s for _, s in FIGURES[11].scenes("paper")]
     assert all(s.box >= 1500.0 and s.t_end == 1e7 for s in hop)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}

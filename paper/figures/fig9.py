@@ -19,8 +19,8 @@ PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
 # (sim.runner), to 6.0e5 t_c, where the front (~380) is still below 0.4 L
 PAPER_SHORT = {"box": 1000.0, "t_end": 10 ** (np.log10(3e5) * 58 / 55), "n_samples": 59}
 # the viscoelastic law in a box that holds the front to 1e7 t_c (front ~1000 < 0.4 L),
-# run to 1e6 t_c first on the paper's grid (10 samples a decade), to be continued later
-VISCO_LONG = {"box": 2800.0, "t_end": 1e6, "n_samples": 61, "seeds": (1, 2)}
+# on the paper's grid (10 samples a decade); run to 1e6 t_c first, then continued
+VISCO_LONG = {"box": 2800.0, "t_end": 1e7, "n_samples": 71, "seeds": (1, 2)}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
 
 
