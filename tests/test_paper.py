@@ -253,3 +253,49 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
             _, meta = read_result(path)
             assert meta["scene_hash"] == scene.hash(), (n, v.label)
             assert meta["status"] == "complete" and meta["n_runs"] == len(scene.seeds)
+
+
+def test_the_delta_floor_rows_follow_the_runs_own_counters():
+    """figure 9's per-window row of the front's speed over delta and the share of the
+    collisions under the delta rule, on the bundled delta = 1e-4 runs at L = 3500: the
+    share rises window by window, and the last decade, which holds most of the
+    collisions, is at least the whole runs' share from their own counters (0.9966); the
+    speed falls through 3 delta in the window that holds t_delta (1.3e5 t_c)."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from sim import load_ensemble
+
+    ens = load_ensemble(bundled_ensemble_path("late_2d_delta___1e_4__long"))
+    b = _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+    rows = [r for r in _late.floor_by_window(ens, b) if r[0] >= 1e3]
+    t, speed, share = (np.array(c) for c in zip(*rows))
+    whole = (sum(r.meta["delta_rule_collisions"] for r in ens.runs)
+             / sum(r.meta["collisions"] for r in ens.runs))
+    assert np.all(np.diff(share) > 0) and np.all(np.diff(speed) < 0)
+    assert share[-1] >= whole > 0.99
+    t_delta = _late.delta_crossover_time(ens)
+    here = int(np.argmin(np.abs(np.log(t / t_delta))))
+    assert speed[here - 1] > _late.DELTA_FACTOR > speed[here + 1]
+
+
+def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():
+    """The viscoelastic runs at delta = 1e-5 and 1e-6 (L = 1000, the same packings):
+    in every window whose front moves faster than FLOOR_FREE delta (at 1e-5) beta agrees
+    to 2e-4; in the last window, at about 12 delta, the higher floor has raised beta by
+    more than 1e-3 (0.0320 against 0.0304)."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from sim import load_ensemble
+
+    def beta(key):
+        ens = load_ensemble(bundled_ensemble_path(key))
+        return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+
+    high, b_high = beta("late_2d_viscoelastic__delta___1e_5")
+    _, b_low = beta("late_2d_viscoelastic")
+    assert np.allclose(b_high.t, b_low.t)
+    late = b_high.t >= 1e3
+    free = _late.floor_free(high, b_high) & late
+    assert 2 <= free.sum() < late.sum()
+    assert np.all(np.abs(b_high.slope - b_low.slope)[free] < 2e-4)
+    assert b_high.slope[-1] - b_low.slope[-1] > 1e-3

@@ -11,6 +11,10 @@ from ..figure import PERIODIC_FRACTION
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
+# while the front moves faster than this many delta, the floor does not move beta: the
+# viscoelastic runs at delta = 1e-5 and 1e-6 (L = 1000, the same packings) agree to 1e-4
+# there and part by 5e-4 at 50 delta (docs/asymptotics.md)
+FLOOR_FREE = 100.0
 
 
 def decay(b, window):
@@ -43,6 +47,47 @@ def delta_crossover_time(ens):
         return None
     hit = np.flatnonzero((v < DELTA_FACTOR) & (ens.t > 10.0))
     return float(ens.t[hit[0]]) if hit.size else None
+
+
+def floor_by_window(ens, b):
+    """At the centre of each window of the local exponents `b` (from :func:`exponents`):
+    the front's speed over delta (:func:`front_speed_over_delta`) and the share of the
+    window's collisions that fell under the delta rule (ensemble means; the observables
+    `collisions` and `delta_rule`). A list of (t in t_c, speed / delta, share); empty
+    without delta or those observables."""
+    v = front_speed_over_delta(ens)
+    names = set(ens.scene.observables)
+    if v is None or not {"collisions", "delta_rule"} <= names:
+        return []
+    t = ens.t
+    coll, floor = ens.mean("collisions"), ens.mean("delta_rule")
+    rows = []
+    for tc, lo, hi in zip(b.t, b.lo, b.hi):
+        i, j, k = (int(np.argmin(np.abs(np.log(t / x)))) for x in (lo, hi, tc))
+        n = coll[j] - coll[i]
+        rows.append((float(tc), float(v[k]), float((floor[j] - floor[i]) / n) if n > 0
+                     else float("nan")))
+    return rows
+
+
+def report_floor(numbers: dict, label: str, ens, b, t_min: float) -> None:
+    """Add the report row of :func:`floor_by_window` (windows centred from t_min on)
+    under `label`; nothing without delta or the observables."""
+    rows = [r for r in floor_by_window(ens, b) if r[0] >= t_min]
+    if rows:
+        numbers[f"{label}: per half decade from {t_min:g} t_c: the front's speed over "
+                "delta, the share of the collisions under the delta rule"] = "; ".join(
+            f"{t:.2g}: {v:.3g}, {share:.3f}" for t, v, share in rows)
+
+
+def floor_free(ens, b):
+    """A mask over the windows of `b` (from :func:`exponents`): True where the front's
+    speed at the window's end still exceeds FLOOR_FREE delta; all True without delta."""
+    v = front_speed_over_delta(ens)
+    if v is None:
+        return np.ones(len(b.t), bool)
+    at_end = np.interp(np.log(b.hi), np.log(ens.t), v)
+    return at_end > FLOOR_FREE
 
 
 def report_delta_crossover(numbers: dict, label: str, ens):

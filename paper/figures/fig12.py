@@ -71,6 +71,7 @@ class Late3DFigure(Figure):
                         "alphaf": "alpha of R_front", "beta": "beta of P"}[pre]
                 numbers[f"{lab}: {name} per half decade"] = _late.fmt_slopes(sl)
                 if pre == "beta":
+                    _late.report_floor(numbers, lab, ens, sl, 1e2)
                     row = _trend_row(sl)
                     if row is not None:
                         numbers[f"{lab}: 1/beta = c0 + c1 ln t on windows from "

@@ -57,6 +57,11 @@ class Late2DFigure(Figure):
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}),
+        # the same law with a floor 10x higher: its front's speed reaches the 25-60 delta
+        # of the long runs' last decade 100x earlier, which tells whether the floor sets it
+        Variant("viscoelastic, delta = 1e-5",
+                {"delta": 1e-5, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
         Variant("viscoelastic, long",
                 {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 paper=VISCO_LONG, scales=("paper",)),
@@ -95,6 +100,12 @@ class Late2DFigure(Figure):
                 numbers[f"{lab}: 1/beta = c0 + c1 ln t on t >= {LATE:g} (constant beta: "
                         "c1 = 0; pushed shell: c1 -> 2)"] = row
             t_delta = _late.report_delta_crossover(numbers, lab, ens)
+            _late.report_floor(numbers, lab, ens, b, LATE)
+            free = lb & _late.floor_free(ens, b)
+            row = _decay_row(b, free) if 3 <= free.sum() < lb.sum() else None
+            if row is not None:
+                numbers[f"{lab}: the same test on the windows whose front moves faster than "
+                        f"{_late.FLOOR_FREE:g} delta to their end"] = row
             early = lb & (b.hi <= (t_delta or np.inf))
             row = _decay_row(b, early) if 3 <= early.sum() < lb.sum() else None
             if row is not None:
