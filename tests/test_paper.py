@@ -279,10 +279,13 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
 
 
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():
-    """The viscoelastic runs at delta = 1e-5 and 1e-6 (L = 1000, the same packings):
-    in every window whose front moves faster than FLOOR_FREE delta (at 1e-5) beta agrees
-    to 2e-4; in the last window, at about 12 delta, the higher floor has raised beta by
-    more than 1e-3 (0.0320 against 0.0304)."""
+    """The viscoelastic runs at delta = 1e-5, 1e-6 and 1e-7 (L = 1000, the same
+    packings): in every window whose front moves faster than FLOOR_FREE delta (at 1e-5)
+    beta agrees with 1e-6 to 2e-4; in the last window, at about 12 delta, the higher
+    floor has raised beta by more than 1e-3 (0.0320 against 0.0304). At 1e-6 the front
+    stays above FLOOR_FREE delta to the end, and a tenfold lower floor changes beta by
+    less than 5e-4 in every window (measured: at most 2.8e-4, the scatter between runs
+    whose trajectories part), under half of what the higher floor does."""
     from paper.figure import bundled_ensemble_path
     from paper.figures import _late
     from sim import load_ensemble
@@ -299,3 +302,7 @@ def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing(
     assert 2 <= free.sum() < late.sum()
     assert np.all(np.abs(b_high.slope - b_low.slope)[free] < 2e-4)
     assert b_high.slope[-1] - b_low.slope[-1] > 1e-3
+    low, _ = beta("late_2d_viscoelastic")
+    _, b_lower = beta("late_2d_viscoelastic__delta___1e_7")
+    assert np.allclose(b_lower.t, b_low.t) and np.all(_late.floor_free(low, b_low)[late])
+    assert np.all(np.abs(b_lower.slope - b_low.slope)[late] < 5e-4)

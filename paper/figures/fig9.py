@@ -57,10 +57,14 @@ class Late2DFigure(Figure):
         Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}),
-        # the same law with a floor 10x higher: its front's speed reaches the 25-60 delta
-        # of the long runs' last decade 100x earlier, which tells whether the floor sets it
+        # the same law with a floor 10x higher and 10x lower: at 1e-5 the front's speed
+        # reaches the 25-60 delta of the long runs' last decade 100x earlier, which tells
+        # whether the floor sets it; at 1e-7 it stays above 1000 delta throughout
         Variant("viscoelastic, delta = 1e-5",
                 {"delta": 1e-5, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
+        Variant("viscoelastic, delta = 1e-7",
+                {"delta": 1e-7, "effects": {"viscoelastic": {"v_ref": 1.0}}},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
         Variant("viscoelastic, long",
                 {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
