@@ -295,14 +295,13 @@ def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing(
         return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
 
     high, b_high = beta("late_2d_viscoelastic__delta___1e_5")
-    _, b_low = beta("late_2d_viscoelastic")
+    low, b_low = beta("late_2d_viscoelastic")
     assert np.allclose(b_high.t, b_low.t)
     late = b_high.t >= 1e3
     free = _late.floor_free(high, b_high) & late
     assert 2 <= free.sum() < late.sum()
     assert np.all(np.abs(b_high.slope - b_low.slope)[free] < 2e-4)
     assert b_high.slope[-1] - b_low.slope[-1] > 1e-3
-    low, _ = beta("late_2d_viscoelastic")
     _, b_lower = beta("late_2d_viscoelastic__delta___1e_7")
     assert np.allclose(b_lower.t, b_low.t) and np.all(_late.floor_free(low, b_low)[late])
     assert np.all(np.abs(b_lower.slope - b_low.slope)[late] < 5e-4)

@@ -17,6 +17,12 @@ DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymp
 FLOOR_FREE = 100.0
 
 
+def viscoelastic(delta: float) -> dict:
+    """A variant's scene changes for viscoelastic particles (r = the scene's restitution
+    at the impact speed v0, sim.effects) with an elastic floor at `delta`."""
+    return {"delta": delta, "effects": {"viscoelastic": {"v_ref": 1.0}}}
+
+
 def decay(b, window):
     """fitting.decay_test (1/beta = c0 + c1 ln t) of the local exponents `b` (from
     :func:`exponents`) in the windows `window` (a mask); None when fewer than three of

@@ -51,7 +51,7 @@ class Late3DFigure(Figure):
         # about 50 one-core minutes a seed here
         Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
                 paper={"box": 200.0, "t_end": 10 ** 5.5, "seeds": (1, 2, 3), "n_samples": 45}),
-        Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+        Variant("viscoelastic", _late.viscoelastic(1e-6),
                 quick={"t_end": 1e3, "n_samples": 25}, paper=MID),
     )
 

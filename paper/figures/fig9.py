@@ -54,20 +54,20 @@ class Late2DFigure(Figure):
         Variant("delta = 1e-6", {"delta": 1e-6},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}),
-        Variant("viscoelastic", {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+        Variant("viscoelastic", _late.viscoelastic(1e-6),
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}),
         # the same law with a floor 10x higher and 10x lower: at 1e-5 the front's speed
         # reaches the 25-60 delta of the long runs' last decade 100x earlier, which tells
         # whether the floor sets it; at 1e-7 it stays above 1000 delta throughout
         Variant("viscoelastic, delta = 1e-5",
-                {"delta": 1e-5, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+                _late.viscoelastic(1e-5),
                 paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
         Variant("viscoelastic, delta = 1e-7",
-                {"delta": 1e-7, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+                _late.viscoelastic(1e-7),
                 paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
         Variant("viscoelastic, long",
-                {"delta": 1e-6, "effects": {"viscoelastic": {"v_ref": 1.0}}},
+                _late.viscoelastic(1e-6),
                 paper=VISCO_LONG, scales=("paper",)),
     )
 
@@ -105,15 +105,14 @@ class Late2DFigure(Figure):
                         "c1 = 0; pushed shell: c1 -> 2)"] = row
             t_delta = _late.report_delta_crossover(numbers, lab, ens)
             _late.report_floor(numbers, lab, ens, b, LATE)
-            free = lb & _late.floor_free(ens, b)
-            row = _decay_row(b, free) if 3 <= free.sum() < lb.sum() else None
-            if row is not None:
-                numbers[f"{lab}: the same test on the windows whose front moves faster than "
-                        f"{_late.FLOOR_FREE:g} delta to their end"] = row
-            early = lb & (b.hi <= (t_delta or np.inf))
-            row = _decay_row(b, early) if 3 <= early.sum() < lb.sum() else None
-            if row is not None:
-                numbers[f"{lab}: the same test on windows ending before t_delta"] = row
+            for subset, name in (
+                    (_late.floor_free(ens, b), "the windows whose front moves faster than "
+                     f"{_late.FLOOR_FREE:g} delta to their end"),
+                    (b.hi <= (t_delta or np.inf), "windows ending before t_delta")):
+                window = lb & subset
+                row = _decay_row(b, window) if 3 <= window.sum() < lb.sum() else None
+                if row is not None:
+                    numbers[f"{lab}: the same test on {name}"] = row
         info = {"curves": curves, "late": LATE,
                 "csv_comment": "local exponents per half decade (t = window centre, t_c); "
                                "errors: standard error over the runs"}
