@@ -18,7 +18,7 @@ from numba import njit
 from shockbase.errors import InputError
 
 from .core.engine import Engine
-from .core.state import n_cells_total, spatial_order, state_bytes
+from .core.state import hop_unit_side, n_cells_total, spatial_order, state_bytes
 from .core.registry import EFFECTS
 from .core.sticky1d import StickyEngine
 
@@ -174,7 +174,10 @@ def memory_estimate(scene) -> int:
     d = scene.dim
     nc = int(scene.box // (scene.cell_size * (1.0 + 1e-9)))
     rsa_cells = float(max(int(scene.box // 1.0000001), 1)) ** d
-    engine = state_bytes(n, n_cells_total(nc, d), d, "hopping" in scene.effects)
+    hop = scene.effects.get("hopping")
+    side = hop_unit_side(scene.box, scene.boundary == "walls",
+                         (hop or {}).get("scope", "system") if hop is not None else None)
+    engine = state_bytes(n, n_cells_total(nc, d), d, hop is not None, unit_side=side)
     return int(engine + n * (64 * d + 64) + 8 * rsa_cells)
 
 

@@ -223,6 +223,108 @@ HOP = dict(name="hop", box=100.0, phi=0.4, t_end=1500.0, n_samples=30, seeds=(1,
            observables=("radius", "moving", "removed"))
 
 
+def _hopping_engine(box, boundary="periodic", t=400.0, every=100, kappa=0.2):
+    s = Scene(name="hopgrid", box=box, phi=0.4, t_end=t, seeds=(1,), boundary=boundary,
+              effects={"hopping": {"kappa": kappa, "every": every}})
+    system = build_system(s, 1)
+    system.engine.run_until(t * system.t_c)
+    return system.engine
+
+
+def _unit_counts(eng, side, select):
+    """Particles (engine order) of `select` per unit square floor(x), independently of
+    the kernel: the grid that the paper's schedule keeps."""
+    k, S = eng._k, eng._state
+    t = S.clock[k.CLOCK_T]
+    F = S.p.F
+    x = F[:, :2] + F[:, 2:4] * (t - F[:, k.T_COL])[:, None]
+    g = np.floor(x).astype(np.int64)
+    g = np.clip(g, 0, side - 1) if eng.walls else g % side
+    return np.bincount((g[:, 1] * side + g[:, 0])[select], minlength=side * side)
+
+
+@pytest.mark.parametrize("box,boundary", [(100.0, "periodic"), (60.5, "walls")])
+def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary):
+    """The paper's schedule tests every moving particle at once from a grid of unit
+    squares (sim.core.kernel_template.hopping_test_grid); the per-particle scan of the
+    25 cells around each (hop_decide) is the definition. Same answers for every moving
+    particle of a state with a dense shell (built with nobody removed), at four
+    thresholds (a negative one, outside the physical range, makes every particle with
+    enough neighbours hop), with a check that many reach the velocity criterion and
+    that both answers occur."""
+    eng = _hopping_engine(box, boundary, kappa=1e9)      # none removed: a dense shell
+    k, S = eng._k, eng._state
+    side = int(np.ceil(box))
+    assert S.c.unit_static.shape == (side * side,)
+    removed = (S.p.I[:, k.I_FC] & k.FL_REMOVED) != 0
+    moving = np.zeros(eng.n, bool)
+    moving[S.l.moving[:S.cnt[k.C_MOVING]]] = True
+    # the kept counts of the particles at rest, and the block counts of the cells
+    assert np.array_equal(S.c.unit_static,
+                          _unit_counts(eng, side, ~moving & ~removed))
+    assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()      # between tests
+    alive = np.flatnonzero(moving & (S.l.rank >= 0))
+    assert len(alive) > 500 and eng.counter("removed") == 0
+    dense = sum(bool(k.hop_may_pass(S, i)) for i in alive)
+    assert dense > 100
+    sizes = []
+    for kappa in (-10.0, 0.0, 0.2, 1.0):
+        S.prm[k.P_HOPPING_KAPPA] = kappa
+        nd = k.hopping_test_grid(S)
+        grid = set(S.iwork[2:2 + nd].tolist())
+        assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()
+        scan = {int(i) for i in alive if k.hop_decide(S, i)}
+        assert grid == scan, (kappa, len(grid), len(scan))
+        sizes.append(len(scan))
+    assert sizes[0] > 50 and 0 < sizes[2] < sizes[0] < dense, (sizes, dense)
+
+
+def test_the_cells_block_counts_are_kept_through_crossings_and_removals():
+    """Each cell's count of the particles in its 5x5 block of cells (the hopping test's
+    first, exact rejection) stays equal to a count from the cell lists, with walls and
+    periodic, after thousands of crossings and hundreds of removals."""
+    for box, boundary in ((100.0, "periodic"), (60.5, "walls")):
+        eng = _hopping_engine(box, boundary, every=1)
+        k, S = eng._k, eng._state
+        assert eng.counter("removed") > 50 and eng.counter("crossings") > 2000
+        occ = np.zeros(S.c.head.shape[0], np.int64)
+        np.add.at(occ, S.p.I[(S.p.I[:, k.I_FC] & k.FL_REMOVED) == 0, k.I_CELL], 1)
+        nc = eng.nc
+        cx = np.indices((nc, nc)).reshape(2, -1).T
+        from sim.core.state import cell_index
+        flat = cell_index(cx, nc)
+        grid = np.zeros((nc, nc), np.int64)
+        grid[cx[:, 0], cx[:, 1]] = occ[flat]
+        block = np.zeros_like(grid)
+        for dx in range(-2, 3):
+            for dy in range(-2, 3):
+                if boundary == "walls":
+                    sh = np.zeros_like(grid)
+                    xs = slice(max(dx, 0), nc + min(dx, 0))
+                    ys = slice(max(dy, 0), nc + min(dy, 0))
+                    xd = slice(max(-dx, 0), nc + min(-dx, 0))
+                    yd = slice(max(-dy, 0), nc + min(-dy, 0))
+                    sh[xd, yd] = grid[xs, ys]
+                    block += sh
+                else:
+                    block += np.roll(np.roll(grid, -dx, 0), -dy, 1)
+        assert np.array_equal(S.c.block[flat], block[cx[:, 0], cx[:, 1]])
+
+
+def test_the_hopping_grid_and_the_scan_make_the_same_run(monkeypatch):
+    """The whole run is bit for bit the one the scan makes (the scan path forced by
+    giving the engine no grid), removals included."""
+    import sim.core.engine as engine_mod
+    a = _hopping_engine(100.0, t=600.0)
+    monkeypatch.setattr(engine_mod, "hop_unit_side", lambda box, walls, scope: 0)
+    b = _hopping_engine(100.0, t=600.0)
+    assert a._state.c.unit_static.size > 0 and b._state.c.unit_static.size == 0
+    assert a.counter("removed") > 50
+    assert a.counter("removed") == b.counter("removed")
+    assert np.array_equal(a.removed_ids, b.removed_ids)
+    _same_trajectory(a, b)
+
+
 @pytest.mark.parametrize("scope,every", [("system", 100), ("particle", 1)])
 def test_hopping_removes_and_slows_the_late_growth(scope, every):
     """kappa = 0.2: particles are removed and the late exponent falls below the plain

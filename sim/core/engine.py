@@ -28,7 +28,7 @@ from shockbase.errors import InputError, ShockError
 from . import registry
 from .build import KernelConfig, load_kernels
 from .state import (COUNTER_OF, COUNTERS, FLAG_BITS, PUBLIC_COUNTERS, STATUS, StateView,
-                    allocate, cell_index, layout, n_cells_total, named_arrays,
+                    allocate, cell_index, hop_unit_side, layout, n_cells_total, named_arrays,
                     nbytes_per_particle)
 
 _C = {name: i for i, name in enumerate(COUNTERS)}
@@ -191,7 +191,9 @@ class Engine:
         self._lay = layout(dim)
         self._state = allocate(pos[self._order], vel[self._order], n_cells_total(nc, dim),
                                (edges, offs, layer, offsets5), prm, iprm, n_buckets,
-                               hopping, budget="momentum_budget" in self.effects)
+                               hopping, budget="momentum_budget" in self.effects,
+                               unit_side=hop_unit_side(
+                                   box, walls, self.effects.get("hopping", {}).get("scope")))
         self._apply_per_particle(effects or {}, n)
         self.collapsed = False
         self.time = 0.0

@@ -646,6 +646,10 @@ def mark_moving(S, i):
     if not (flags(S.p, i) & FL_MOVING):
         set_flag(S.p, i, FL_MOVING)
         S.l.moving[S.cnt[C_MOVING]] = i
+        if HOPPING:
+            S.l.rank[i] = S.cnt[C_MOVING]
+            if S.c.unit_static.shape[0] > 0:
+                S.c.unit_static[unit_of(S, i, S.clock[CLOCK_T], unit_side(S))] -= 1
         S.cnt[C_MOVING] += 1
 
 
@@ -810,6 +814,122 @@ def budget_start(S):
 
 
 # ---- hopping out of the plane (effect "hopping") ----------------------------------------
+@njit(**HOT)
+def unit_side(S):
+    """Unit squares per side of the hopping grid (sim.core.state.hop_unit_side)."""
+    n = S.c.unit_static.shape[0]
+    side = np.int64(round(n ** (1.0 / DIM)))
+    while side ** DIM > n:
+        side -= 1
+    while (side + 1) ** DIM <= n:
+        side += 1
+    return side
+
+
+@njit(**HOT)
+def unit_coord(x, side):
+    """The unit square coordinate floor(x), periodic (or clamped to the walls' box)."""
+    g = np.int64(np.floor(x))
+    if WALLS:
+        if g < 0:
+            g = 0
+        elif g >= side:
+            g = side - 1
+    else:
+        g %= side
+    return g
+
+
+@njit(**HOT)
+def unit_of(S, i, t, side):
+    """Flat index of the unit grid square of particle i at internal time t."""
+    idx = 0
+    for k in range(DIM - 1, -1, -1):
+        idx = idx * side + unit_coord(flight(S.p.F, i, k, t), side)
+    return idx
+
+
+@njit(**KERNEL)
+def hopping_test_grid(S):
+    """The paper's schedule on the unit-square grid: the same test as hop_decide for
+    every moving particle at once, from per-square counts and velocity sums (three
+    passes over the particles in memory order, O(1) a particle, instead of a scan of
+    each one's 25 cells: docs/engine-benchmarks.md). Fills iwork[DIM:DIM + nd] with the
+    particles that hop and returns nd. The velocity sums are added in another order
+    than hop_decide's, so a particle whose test is within round-off of kappa may go the
+    other way (tests/test_engine.py compares the two on real states)."""
+    c, F, rank = S.c, S.p.F, S.l.rank
+    t = S.clock[CLOCK_T]
+    side = unit_side(S)
+    n = rank.shape[0]
+    for i in range(n):
+        if rank[i] >= 0:
+            u = unit_of(S, i, t, side)
+            c.unit_moving[u] += 1
+            for k in range(DIM):
+                c.unit_vsum[u, k] += F[i, DIM + k]
+    kappa = S.prm[P_HOPPING_KAPPA]
+    offs = S.g.offsets
+    work, iwork = S.work, S.iwork
+    nd = 0
+    for i in range(n):
+        if rank[i] < 0:
+            continue
+        for k in range(DIM):
+            iwork[k] = unit_coord(flight(F, i, k, t), side)
+            work[DIM + k] = 0.0
+        total = 0
+        for o in range(offs.shape[0]):
+            idx = 0
+            inside = True
+            for k in range(DIM - 1, -1, -1):
+                g = iwork[k] + offs[o, k]
+                if WALLS:
+                    if g < 0 or g >= side:
+                        inside = False
+                        break
+                elif g < 0:
+                    g += side
+                elif g >= side:
+                    g -= side
+                idx = idx * side + g
+            if inside:
+                total += c.unit_static[idx] + c.unit_moving[idx]
+                for k in range(DIM):
+                    work[DIM + k] += c.unit_vsum[idx, k]
+        if total - 1 < 8:               # i itself is among them
+            continue
+        vn = 0.0
+        for k in range(DIM):
+            work[DIM + k] /= total
+            vn += work[DIM + k] * work[DIM + k]
+        vn = np.sqrt(vn)
+        if vn == 0.0:
+            continue
+        lon = 0.0
+        for k in range(DIM):
+            lon += (F[i, DIM + k] - work[DIM + k]) * work[DIM + k]
+        if lon / vn > kappa * vn:
+            iwork[DIM + nd] = i
+            nd += 1
+    for i in range(n):
+        if rank[i] >= 0:
+            u = unit_of(S, i, t, side)
+            c.unit_moving[u] = 0
+            for k in range(DIM):
+                c.unit_vsum[u, k] = 0.0
+    return nd
+
+
+@njit(**HOT)
+def hop_may_pass(S, i):
+    """False if particle i cannot hop: hop_decide counts only the particles of i's 5^DIM
+    block of cells, i among them, so with fewer than 9 there its answer is no. Half the
+    moving (the dilute core) are answered by this one read, inlined, instead of a call
+    and a scan (docs/engine-benchmarks.md)."""
+    return S.c.block[S.p.I[i, I_CELL]] >= 9
+
+
 @njit(**KERNEL)
 def hop_decide(S, i):
     """True if particle i hops out of the plane now: it has >= 8 neighbours in the 3x3
@@ -873,6 +993,17 @@ def hop_decide(S, i):
     return lon / vn > S.prm[P_HOPPING_KAPPA] * vn
 
 
+@njit(**HOT)
+def hop_block_add(S, i, step):
+    """Add step to the block count of every cell whose 5^DIM block holds i's cell (the
+    block is symmetric, so those are the cells of i's own block)."""
+    nc = S.iprm[Q_NC]
+    for o in range(S.g.offsets5.shape[0]):
+        cell = neighbour_cell(S.p, i, S.g.offsets5, o, nc)
+        if cell >= 0:
+            S.c.block[cell] += step
+
+
 @njit(**KERNEL)
 def hop_remove(S, i):
     t = S.clock[CLOCK_T]
@@ -884,27 +1015,63 @@ def hop_remove(S, i):
         book(S, B_REMOVED, -u)          # its v.r_hat leaves the sum with it
         S.l.u0[i] = 0.0
     cell_unlink(S, i, p.I[i, I_CELL])
+    hop_block_add(S, i, -1)
     unqueue(S, i)
     set_flag(p, i, FL_REMOVED)
+    S.l.rank[i] = -1
     p.I[i, I_NCOLL] += 1        # invalidates every candidate that names i
     S.l.removed[S.cnt[C_REMOVED]] = i
     S.l.removed_time[S.cnt[C_REMOVED]] = t + S.clock[CLOCK_OFFSET]
     S.cnt[C_REMOVED] += 1
 
 
+@njit(**HOT)
+def sort_by_rank(a, lo, n, rank):
+    """Heap sort of a[lo:lo + n] (particle ids) by rank[id], ascending, in place."""
+    for start in range(n // 2 - 1, -1, -1):
+        sift_down_rank(a, lo, start, n, rank)
+    for end in range(n - 1, 0, -1):
+        x = a[lo]
+        a[lo] = a[lo + end]
+        a[lo + end] = x
+        sift_down_rank(a, lo, 0, end, rank)
+
+
+@njit(**HOT)
+def sift_down_rank(a, lo, root, n, rank):
+    while True:
+        child = 2 * root + 1
+        if child >= n:
+            return
+        if child + 1 < n and rank[a[lo + child + 1]] > rank[a[lo + child]]:
+            child += 1
+        if rank[a[lo + root]] >= rank[a[lo + child]]:
+            return
+        x = a[lo + root]
+        a[lo + root] = a[lo + child]
+        a[lo + child] = x
+        root = child
+
+
 @njit(**KERNEL)
 def hopping_test_all(S):
     """The paper's schedule: test every moving particle at one instant (every K
-    collisions in the system), then remove those that hop. Scratch iwork[>= N + DIM]."""
+    collisions in the system), then remove those that hop, in the order they started
+    moving. The test visits them in memory order, which follows the Morton curve, so
+    that a particle's cells and neighbours are mostly in cache from the one before; in
+    the moving list's order every visit missed the cache (3x slower at 1e6 t_c,
+    docs/engine-benchmarks.md). Scratch iwork[>= N + DIM]."""
     S.cnt[C_HOP_TESTS] += 1
+    rank = S.l.rank
     nd = 0
-    for m in range(S.cnt[C_MOVING]):
-        i = S.l.moving[m]
-        if flags(S.p, i) & FL_REMOVED:
-            continue
-        if hop_decide(S, i):
-            S.iwork[DIM + nd] = i
-            nd += 1
+    if S.c.unit_static.shape[0] > 0:
+        nd = hopping_test_grid(S)
+    else:
+        for i in range(rank.shape[0]):
+            if rank[i] >= 0 and hop_may_pass(S, i) and hop_decide(S, i):
+                S.iwork[DIM + nd] = i
+                nd += 1
+    sort_by_rank(S.iwork, DIM, nd, rank)
     for r in range(nd):
         hop_remove(S, S.iwork[DIM + r])
 
@@ -921,7 +1088,7 @@ def hopping_after_collision(S, i, j):
         for p in (i, j):
             if S.p.I[p, I_NCOLL] % hopk == 0 and not (flags(S.p, p) & FL_REMOVED):
                 S.cnt[C_HOP_TESTS] += 1
-                if hop_decide(S, p):
+                if hop_may_pass(S, p) and hop_decide(S, p):
                     hop_remove(S, p)
 
 
@@ -946,11 +1113,15 @@ def cross_cell(S, i, t, code):
         elif q < 0:
             q = nc - 1
             F[i, k] += box
+    if HOPPING:
+        hop_block_add(S, i, -1)
     p.I[i, I_CX + k] = q
     cell_unlink(S, i, I[i, I_CELL])
     cnew = flat_cell(p, i, nc)
     I[i, I_CELL] = cnew
     cell_link(S, i, cnew)
+    if HOPPING:
+        hop_block_add(S, i, 1)
     jc = I[i, I_PARTNER]
     if jc >= 0 and I[jc, I_NCOLL] != I[i, I_PCOUNT]:
         return True
@@ -1091,6 +1262,8 @@ def setup(S):
     t = S.clock[CLOCK_T]
     for cell in range(S.c.head.shape[0]):
         S.c.head[cell] = -1
+    for cell in range(S.c.block.shape[0]):
+        S.c.block[cell] = 0
     for i in range(n):
         set_next(p, i, -1)
         p.I[i, I_SLOT] = -1
@@ -1118,6 +1291,8 @@ def setup(S):
         cell = flat_cell(p, i, nc)
         p.I[i, I_CELL] = cell
         cell_link(S, i, cell)
+        if HOPPING:
+            hop_block_add(S, i, 1)
     rate = 0.0
     for i in range(n):
         if flags(p, i) & FL_REMOVED:
@@ -1131,6 +1306,13 @@ def setup(S):
         if moving:
             mark_moving(S, i)
             rate += speed * nc / box          # cell crossings per unit time
+    if HOPPING and S.c.unit_static.shape[0] > 0:
+        side = unit_side(S)
+        for u in range(S.c.unit_static.shape[0]):
+            S.c.unit_static[u] = 0
+        for i in range(n):
+            if not (flags(p, i) & (FL_REMOVED | FL_MOVING)):
+                S.c.unit_static[unit_of(S, i, t, side)] += 1
     for m in range(S.cnt[C_MOVING]):
         i = S.l.moving[m]
         if flags(p, i) & FL_REMOVED:

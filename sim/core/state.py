@@ -25,7 +25,13 @@ Groups (N particles, DIM dimensions):
   links, the collapse guard's count, flags + next crossing's direction, the cell
   coordinates.
 * ``c`` Cells: ``head`` int32 first particle of each cell (singly linked lists through
-  the ``F`` rows).
+  the ``F`` rows); ``block`` (hopping only, else empty) int32 the number of particles in
+  the 5^DIM block of cells around each cell, so that the hopping test rejects a particle
+  with too few neighbours by one read; ``unit_static``, ``unit_moving`` int32 and
+  ``unit_vsum`` (side^DIM, DIM) float64 (the paper's hopping schedule only, on a box of
+  whole unit squares, else empty): the hopping test's grid of unit squares, the number
+  of particles at rest in each (kept up to date) and, during a test only, the number of
+  moving particles and the sum of their velocities (zero between tests).
 * ``g`` Geometry (constant): cell ``edges``, neighbour ``offsets`` (3^DIM, DIM), the
   ``layer`` offsets that become adjacent after a crossing, the 5^DIM ``offsets5``.
 * ``q`` Queue (the event calendar, Paul 1993 / Smallenburg 2022): ``heap``/``key`` a
@@ -33,7 +39,9 @@ Groups (N particles, DIM dimensions):
   bucket lists (the last one the overflow); ``cal`` = [bucket width, its inverse].
 * ``l`` Lists: ``moving`` ids in the order they started moving, ``removed`` ids and
   their absolute ``removed_time`` (hopping only), ``u0`` each particle's radial speed
-  v.r_hat at the start of its current free flight (momentum budget only).
+  v.r_hat at the start of its current free flight (momentum budget only), ``rank``
+  (hopping only) each particle's place in ``moving``, -1 if it is not moving or was
+  removed.
 * ``prm`` float parameters, ``iprm`` int parameters (slots laid out by
   :mod:`sim.core.registry`: the core's and every effect's), ``clock`` = [internal time,
   offset] (absolute time = offset + internal), ``cnt`` counters (:data:`COUNTERS`),
@@ -47,10 +55,10 @@ from collections import namedtuple
 import numpy as np
 
 Particles = namedtuple("Particles", ["F", "E", "I"])
-Cells = namedtuple("Cells", ["head"])
+Cells = namedtuple("Cells", ["head", "block", "unit_static", "unit_moving", "unit_vsum"])
 Geometry = namedtuple("Geometry", ["edges", "offsets", "layer", "offsets5"])
 Queue = namedtuple("Queue", ["heap", "key", "bhead", "cal"])
-Lists = namedtuple("Lists", ["moving", "removed", "removed_time", "u0"])
+Lists = namedtuple("Lists", ["moving", "removed", "removed_time", "u0", "rank"])
 State = namedtuple("State", ["p", "c", "g", "q", "l", "prm", "iprm", "clock", "cnt",
                              "bud", "work", "iwork"])
 
@@ -155,23 +163,41 @@ def _aligned(shape, dtype, fill=0):
     return buf[off: off + n].reshape(shape)
 
 
+def hop_unit_side(box: float, walls: bool, scope: str | None) -> int:
+    """Unit squares per side of the hopping test's grid, 0 for none. The paper's
+    schedule (scope "system") tests every moving particle at once, which the grid makes
+    O(1) a particle; it needs the periodic box to be whole unit squares (the squares are
+    those of floor(x)). Otherwise (the per-particle schedule, or a box of fractional
+    length) the test scans each particle's cells."""
+    if scope != "system":
+        return 0
+    if walls:
+        return int(np.ceil(box))
+    return int(box) if float(box).is_integer() else 0
+
+
 def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, hopping,
-             budget=False) -> State:
+             budget=False, unit_side=0) -> State:
     """A fresh state for positions `pos` and velocities `vel` (copied in)."""
     n, dim = pos.shape
+    n_unit = unit_side ** dim if unit_side else 0
     lay = layout(dim)
     F = _aligned((n, lay["F_WIDTH"]), np.float64)
     F[:, :dim] = pos
     F[:, dim:2 * dim] = vel
     p = Particles(F=F, E=np.zeros((n if lay["E_WIDTH"] else 0, max(lay["E_WIDTH"], 1))),
                   I=_aligned((n, lay["I_WIDTH"]), np.int32))
-    c = Cells(head=np.full(n_cells, -1, dtype=np.int32))
+    c = Cells(head=np.full(n_cells, -1, dtype=np.int32),
+              block=np.zeros(n_cells if hopping else 0, dtype=np.int32),
+              unit_static=np.zeros(n_unit, np.int32), unit_moving=np.zeros(n_unit, np.int32),
+              unit_vsum=np.zeros((n_unit, dim)))
     g = Geometry(*tables)
     q = Queue(heap=np.zeros(n, np.int32), key=np.zeros(n),
               bhead=np.full(n_buckets + 1, -1, np.int32), cal=np.ones(2))
     nh = n if hopping else 0
     lists = Lists(moving=np.zeros(n, np.int32), removed=np.zeros(nh, np.int32),
-                  removed_time=np.zeros(nh), u0=np.zeros(n if budget else 0))
+                  removed_time=np.zeros(nh), u0=np.zeros(n if budget else 0),
+                  rank=np.full(nh, -1, np.int32))
     return State(p=p, c=c, g=g, q=q, l=lists, prm=prm, iprm=iprm,
                  clock=np.zeros(2), cnt=np.zeros(len(COUNTERS), dtype=np.int64),
                  bud=np.zeros(len(BUDGET) if budget else 0),
@@ -179,15 +205,18 @@ def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, hopping,
 
 
 def state_bytes(n: int, n_cells: int, dim: int, hopping: bool = False,
-                budget: bool = False) -> int:
+                budget: bool = False, unit_side: int = 0) -> int:
     """Bytes that :func:`allocate` takes for n particles and n_cells cell heads (the
-    per-particle rows, queue, lists and cell heads), without allocating."""
+    per-particle rows, queue, lists, cell heads and the hopping grid of
+    :func:`hop_unit_side`), without allocating."""
     lay = layout(dim)
     n_buckets = 1 << max(6, int(np.ceil(np.log2(max(n // 8, 1)))))
     per = 8 * lay["F_WIDTH"] + 8 * lay["E_WIDTH"] + 4 * lay["I_WIDTH"] + 4 + 12
-    per += 20 if hopping else 0
+    per += 24 if hopping else 0
     per += 8 if budget else 0
-    return int(n * per + 4 * n_cells + 4 * (n_buckets + 1) + 16 + 8 * dim)
+    cells = 4 * n_cells * (2 if hopping else 1)
+    cells += (unit_side ** dim) * (8 + 8 * dim) if unit_side else 0
+    return int(n * per + cells + 4 * (n_buckets + 1) + 16 + 8 * dim)
 
 
 def named_arrays(state: State) -> dict:
