@@ -259,14 +259,25 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary)
     removed = (S.p.I[:, k.I_FC] & k.FL_REMOVED) != 0
     moving = np.zeros(eng.n, bool)
     moving[S.l.moving[:S.cnt[k.C_MOVING]]] = True
-    # the kept counts of the particles at rest, and the block counts of the cells
+    # the kept counts of the particles at rest
     assert np.array_equal(S.c.unit_static,
                           _unit_counts(eng, side, ~moving & ~removed))
     assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()      # between tests
     alive = np.flatnonzero(moving & (S.l.rank >= 0))
     assert len(alive) > 500 and eng.counter("removed") == 0
-    dense = sum(bool(k.hop_may_pass(S, i)) for i in alive)
-    assert dense > 100
+    # particles with >= 8 others in the 3x3 unit squares around theirs
+    counts = _unit_counts(eng, side, ~removed)
+    g = np.floor(S.p.F[alive, :2] + S.p.F[alive, 2:4]
+                 * (S.clock[k.CLOCK_T] - S.p.F[alive, k.T_COL])[:, None]).astype(np.int64)
+    near = np.zeros(len(alive), np.int64)
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            gx, gy = g[:, 0] + dx, g[:, 1] + dy
+            ok = ((gx >= 0) & (gx < side) & (gy >= 0) & (gy < side) if eng.walls
+                  else np.ones(len(alive), bool))
+            near[ok] += counts[(gy % side) * side + gx % side][ok]
+    dense = int(np.count_nonzero(near - 1 >= 8))
+    assert dense > 50
     sizes = []
     for kappa in (-10.0, 0.0, 0.2, 1.0):
         S.prm[k.P_HOPPING_KAPPA] = kappa
@@ -276,39 +287,7 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary)
         scan = {int(i) for i in alive if k.hop_decide(S, i)}
         assert grid == scan, (kappa, len(grid), len(scan))
         sizes.append(len(scan))
-    assert sizes[0] > 50 and 0 < sizes[2] < sizes[0] < dense, (sizes, dense)
-
-
-def test_the_cells_block_counts_are_kept_through_crossings_and_removals():
-    """Each cell's count of the particles in its 5x5 block of cells (the hopping test's
-    first, exact rejection) stays equal to a count from the cell lists, with walls and
-    periodic, after thousands of crossings and hundreds of removals."""
-    for box, boundary in ((100.0, "periodic"), (60.5, "walls")):
-        eng = _hopping_engine(box, boundary, every=1)
-        k, S = eng._k, eng._state
-        assert eng.counter("removed") > 50 and eng.counter("crossings") > 2000
-        occ = np.zeros(S.c.head.shape[0], np.int64)
-        np.add.at(occ, S.p.I[(S.p.I[:, k.I_FC] & k.FL_REMOVED) == 0, k.I_CELL], 1)
-        nc = eng.nc
-        cx = np.indices((nc, nc)).reshape(2, -1).T
-        from sim.core.state import cell_index
-        flat = cell_index(cx, nc)
-        grid = np.zeros((nc, nc), np.int64)
-        grid[cx[:, 0], cx[:, 1]] = occ[flat]
-        block = np.zeros_like(grid)
-        for dx in range(-2, 3):
-            for dy in range(-2, 3):
-                if boundary == "walls":
-                    sh = np.zeros_like(grid)
-                    xs = slice(max(dx, 0), nc + min(dx, 0))
-                    ys = slice(max(dy, 0), nc + min(dy, 0))
-                    xd = slice(max(-dx, 0), nc + min(-dx, 0))
-                    yd = slice(max(-dy, 0), nc + min(-dy, 0))
-                    sh[xd, yd] = grid[xs, ys]
-                    block += sh
-                else:
-                    block += np.roll(np.roll(grid, -dx, 0), -dy, 1)
-        assert np.array_equal(S.c.block[flat], block[cx[:, 0], cx[:, 1]])
+    assert sizes[0] > 50 and 0 < sizes[2] < sizes[0] <= dense, (sizes, dense)
 
 
 def test_the_hopping_grid_and_the_scan_make_the_same_run(monkeypatch):

@@ -921,15 +921,6 @@ def hopping_test_grid(S):
     return nd
 
 
-@njit(**HOT)
-def hop_may_pass(S, i):
-    """False if particle i cannot hop: hop_decide counts only the particles of i's 5^DIM
-    block of cells, i among them, so with fewer than 9 there its answer is no. Half the
-    moving (the dilute core) are answered by this one read, inlined, instead of a call
-    and a scan (docs/engine-benchmarks.md)."""
-    return S.c.block[S.p.I[i, I_CELL]] >= 9
-
-
 @njit(**KERNEL)
 def hop_decide(S, i):
     """True if particle i hops out of the plane now: it has >= 8 neighbours in the 3x3
@@ -993,17 +984,6 @@ def hop_decide(S, i):
     return lon / vn > S.prm[P_HOPPING_KAPPA] * vn
 
 
-@njit(**HOT)
-def hop_block_add(S, i, step):
-    """Add step to the block count of every cell whose 5^DIM block holds i's cell (the
-    block is symmetric, so those are the cells of i's own block)."""
-    nc = S.iprm[Q_NC]
-    for o in range(S.g.offsets5.shape[0]):
-        cell = neighbour_cell(S.p, i, S.g.offsets5, o, nc)
-        if cell >= 0:
-            S.c.block[cell] += step
-
-
 @njit(**KERNEL)
 def hop_remove(S, i):
     t = S.clock[CLOCK_T]
@@ -1015,7 +995,6 @@ def hop_remove(S, i):
         book(S, B_REMOVED, -u)          # its v.r_hat leaves the sum with it
         S.l.u0[i] = 0.0
     cell_unlink(S, i, p.I[i, I_CELL])
-    hop_block_add(S, i, -1)
     unqueue(S, i)
     set_flag(p, i, FL_REMOVED)
     S.l.rank[i] = -1
@@ -1068,7 +1047,7 @@ def hopping_test_all(S):
         nd = hopping_test_grid(S)
     else:
         for i in range(rank.shape[0]):
-            if rank[i] >= 0 and hop_may_pass(S, i) and hop_decide(S, i):
+            if rank[i] >= 0 and hop_decide(S, i):
                 S.iwork[DIM + nd] = i
                 nd += 1
     sort_by_rank(S.iwork, DIM, nd, rank)
@@ -1088,7 +1067,7 @@ def hopping_after_collision(S, i, j):
         for p in (i, j):
             if S.p.I[p, I_NCOLL] % hopk == 0 and not (flags(S.p, p) & FL_REMOVED):
                 S.cnt[C_HOP_TESTS] += 1
-                if hop_may_pass(S, p) and hop_decide(S, p):
+                if hop_decide(S, p):
                     hop_remove(S, p)
 
 
@@ -1113,15 +1092,11 @@ def cross_cell(S, i, t, code):
         elif q < 0:
             q = nc - 1
             F[i, k] += box
-    if HOPPING:
-        hop_block_add(S, i, -1)
     p.I[i, I_CX + k] = q
     cell_unlink(S, i, I[i, I_CELL])
     cnew = flat_cell(p, i, nc)
     I[i, I_CELL] = cnew
     cell_link(S, i, cnew)
-    if HOPPING:
-        hop_block_add(S, i, 1)
     jc = I[i, I_PARTNER]
     if jc >= 0 and I[jc, I_NCOLL] != I[i, I_PCOUNT]:
         return True
@@ -1262,8 +1237,6 @@ def setup(S):
     t = S.clock[CLOCK_T]
     for cell in range(S.c.head.shape[0]):
         S.c.head[cell] = -1
-    for cell in range(S.c.block.shape[0]):
-        S.c.block[cell] = 0
     for i in range(n):
         set_next(p, i, -1)
         p.I[i, I_SLOT] = -1
@@ -1291,8 +1264,6 @@ def setup(S):
         cell = flat_cell(p, i, nc)
         p.I[i, I_CELL] = cell
         cell_link(S, i, cell)
-        if HOPPING:
-            hop_block_add(S, i, 1)
     rate = 0.0
     for i in range(n):
         if flags(p, i) & FL_REMOVED:

@@ -25,9 +25,7 @@ Groups (N particles, DIM dimensions):
   links, the collapse guard's count, flags + next crossing's direction, the cell
   coordinates.
 * ``c`` Cells: ``head`` int32 first particle of each cell (singly linked lists through
-  the ``F`` rows); ``block`` (hopping only, else empty) int32 the number of particles in
-  the 5^DIM block of cells around each cell, so that the hopping test rejects a particle
-  with too few neighbours by one read; ``unit_static``, ``unit_moving`` int32 and
+  the ``F`` rows); ``unit_static``, ``unit_moving`` int32 and
   ``unit_vsum`` (side^DIM, DIM) float64 (the paper's hopping schedule only, on a box of
   whole unit squares, else empty): the hopping test's grid of unit squares, the number
   of particles at rest in each (kept up to date) and, during a test only, the number of
@@ -55,7 +53,7 @@ from collections import namedtuple
 import numpy as np
 
 Particles = namedtuple("Particles", ["F", "E", "I"])
-Cells = namedtuple("Cells", ["head", "block", "unit_static", "unit_moving", "unit_vsum"])
+Cells = namedtuple("Cells", ["head", "unit_static", "unit_moving", "unit_vsum"])
 Geometry = namedtuple("Geometry", ["edges", "offsets", "layer", "offsets5"])
 Queue = namedtuple("Queue", ["heap", "key", "bhead", "cal"])
 Lists = namedtuple("Lists", ["moving", "removed", "removed_time", "u0", "rank"])
@@ -188,7 +186,6 @@ def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, hopping,
     p = Particles(F=F, E=np.zeros((n if lay["E_WIDTH"] else 0, max(lay["E_WIDTH"], 1))),
                   I=_aligned((n, lay["I_WIDTH"]), np.int32))
     c = Cells(head=np.full(n_cells, -1, dtype=np.int32),
-              block=np.zeros(n_cells if hopping else 0, dtype=np.int32),
               unit_static=np.zeros(n_unit, np.int32), unit_moving=np.zeros(n_unit, np.int32),
               unit_vsum=np.zeros((n_unit, dim)))
     g = Geometry(*tables)
@@ -214,7 +211,7 @@ def state_bytes(n: int, n_cells: int, dim: int, hopping: bool = False,
     per = 8 * lay["F_WIDTH"] + 8 * lay["E_WIDTH"] + 4 * lay["I_WIDTH"] + 4 + 12
     per += 24 if hopping else 0
     per += 8 if budget else 0
-    cells = 4 * n_cells * (2 if hopping else 1)
+    cells = 4 * n_cells
     cells += (unit_side ** dim) * (8 + 8 * dim) if unit_side else 0
     return int(n * per + cells + 4 * (n_buckets + 1) + 16 + 8 * dim)
 
