@@ -83,7 +83,7 @@ def cost_table(folder) -> str:
         coll = sum(x["collisions"] for x in m) / len(m)
         low = ">= " if any("wall_time_note" in x for x in m) else ""
         rows.append(f"| {p.stem} | {sc.dim} | {sc.box:g} | {m[0]['n_particles']:,} | "
-                    f"{len(m)} | {sc.t_end:.0e} | {coll:.3g} | "
+                    f"{len(m)} | {sc.t_end:.2g} | {coll:.3g} | "
                     f"{low}{ens.one_core_seconds / len(m):.0f} | "
                     f"{memory_estimate(sc) / 1e6:.0f} |")
     return "\n".join(rows)

@@ -226,7 +226,8 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
     R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
-    L = 120 and 200, the elastic blasts, hopping to 1e7 t_c with both schedules; and
+    L = 120 and 200, the elastic blasts, hopping to 3.2e7 t_c (the paper's schedule)
+    and 1e8 t_c (per particle); and
     every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
     scene's hash, so that --reuse redraws them without running anything."""
     from paper.figure import bundled_ensemble_path
@@ -239,7 +240,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     visco = long["viscoelastic, long"]
     assert 0.4 * visco.box > 380.0 * (1e7 / 6e5) ** 0.343 and visco.t_end == 1e7
     hop = [s for _, s in FIGURES[11].scenes("paper")]
-    assert all(s.box >= 1500.0 and s.t_end == 1e7 for s in hop)
+    assert all(s.box >= 2400.0 and s.t_end >= 10 ** 7.5 for s in hop)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
     assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
@@ -276,6 +277,40 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     t_delta = _late.delta_crossover_time(ens)
     here = int(np.argmin(np.abs(np.log(t / t_delta))))
     assert speed[here - 1] > _late.DELTA_FACTOR > speed[here + 1]
+
+
+def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
+    """Figure 11's bundled runs (2 seeds a schedule, the front below 0.4 L to the end):
+    the exponent of R has its minimum within a factor 3 of t_delta and rises in every
+    half decade after it, to 0.325 by 3.2e7 t_c with the paper's schedule and past 1/3
+    per particle (0.371 over 3.2e7-1e8 t_c); after 1e7 t_c the removals per collision
+    fall more than tenfold (1,031 to 48 a million, and 3,127 to 22) and all but 1e-3 of
+    the collisions are elastic under the delta rule."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from sim import load_ensemble
+
+    last = {}
+    for v, scene in FIGURES[11].scenes("paper"):
+        ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
+        assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+        a = _late.exponents(ens, "radius", 10.0, scene.t_end)
+        late = a.t >= 1e3
+        t, slope = a.t[late], a.slope[late]
+        k = int(np.argmin(slope))
+        assert abs(np.log(t[k] / _late.delta_crossover_time(ens))) < np.log(3.0)
+        assert np.all(np.diff(slope[k:]) > 0), slope
+        last[scene.effects["hopping"]["scope"]] = slope[-1]
+
+        def window(lo, hi):
+            i, j = (int(np.argmin(np.abs(np.log(ens.t / x)))) for x in (lo, hi))
+            return tuple(ens.mean(q)[j] - ens.mean(q)[i]
+                         for q in ("removed", "collisions", "delta_rule"))
+        rem0, coll0, _ = window(1e6, 1e7)
+        rem1, coll1, elastic1 = window(1e7, scene.t_end)
+        assert rem1 / coll1 < 0.1 * rem0 / coll0
+        assert elastic1 / coll1 > 0.999
+    assert last["particle"] > 1 / 3 + 0.02 and last["system"] > 0.3, last
 
 
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():

@@ -2,8 +2,9 @@
 regime or a passing value, and why do the two test schedules differ? Local exponent of R
 per half decade for the paper's schedule (all moving particles every 100 collisions)
 and the per-particle one (each particle after each of its own collisions), with where,
-when and how fast the removed particles were. A decade beyond the paper's 1e6 t_c at
-paper scale (to 1e7 t_c, see LONG_PAPER)."""
+when and how fast the removed particles were. At paper scale 1.5 decades beyond the
+paper's 1e6 t_c with its schedule, two with the per-particle one (LONG_PAPER,
+LONG_PER_PARTICLE)."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,13 +13,14 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-# at paper scale a decade beyond the paper's 1e6 t_c, each schedule in a box whose front
-# stays below 0.4 L to 1e7 t_c (from the 1e6 t_c runs at L = 1000: front 195 with the
-# paper's schedule, 294 per particle, allowing alpha up to 0.4 after the delta
-# crossover). 1e8 t_c is out of reach for the paper's schedule: its test is O(N_moving)
-# every 100 collisions, and past 1e6 t_c both grow (5.6e6 t_c: 460 us a collision)
-LONG_PAPER = {"box": 1500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 71}
-LONG_PER_PARTICLE = {**LONG_PAPER, "box": 2600.0}
+# at paper scale, each schedule in a box whose front stays below 0.4 L to its t_end
+# (front at 1e7 t_c: 326 with the paper's schedule at L = 1500, 502 per particle at
+# L = 2600, allowing alpha up to 0.45 after the delta crossover). The paper's schedule
+# tests every moving particle every 100 collisions, O(N_moving) each time even on the
+# unit-square grid (sim.core.kernel_template.hopping_test_grid), so it stops half a
+# decade short of the per-particle schedule's 1e8 t_c
+LONG_PAPER = {"box": 2400.0, "t_end": 10 ** 7.5, "seeds": (1, 2), "n_samples": 76}
+LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
 
 
 def _per_decade(ens, t_end) -> str:
@@ -45,8 +47,9 @@ class HoppingLongFigure(Figure):
     paper_scene = False
     name = "fig11_hopping_long"
     title = "beyond the paper: hopping at late times"
-    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: one more "
-             "decade, where the delta rule takes over, and what each test schedule removes")
+    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: 1.5-2 "
+             "decades more, where the delta rule takes over, and what each test schedule "
+             "removes")
     scene = "hop_long"
     variants = (
         Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
