@@ -28,8 +28,9 @@ core, alternating between the engines, so load and cache state hit them alike:
   last decade against the L = 1000 scene's last decade (minutes);
 * --pair CPU2 (order, big): the two sides run at the same time, one on each core, so a
   busy machine slows both alike; ratios are taken pair by pair;
-* hopping: the paper's hopping schedule (all moving particles tested every 100
-  collisions; v0 = 10, L = 1250, to 2e6 t_c) against the baseline.
+* hopping: the two hopping schedules (the paper's: all moving particles tested every
+  100 collisions; per particle: after each of its collisions; v0 = 10, L = 1250, to
+  2e6 t_c) against the baseline.
 
 Time unit of the shock scene: t_c = 1 / (v0 sqrt(n)). Construction (packing, ordering,
 cell lists) is timed apart and never counted in a rate.
@@ -367,32 +368,39 @@ def case_big(args, out):
 
 
 def case_hopping(args, out):
-    """The paper's hopping schedule (kappa = 0.2, every 100 collisions, v0 = 10) at
-    L = 1250 to 2e6 t_c, past where its O(N_moving) test dominates, this tree against
-    the baseline, alternating; both must remove the same particles."""
-    spec = {"case": "shock", "box": 400.0 if args.quick else 1250.0, "v0": 10.0,
-            "t_end": 1e5 if args.quick else 2e6, "fingerprint": True,
-            "hopping": {"kappa": 0.2, "every": 100, "scope": "system"}}
-    runs = {"this": [], "base": []}
-    for _ in range(max(1, args.repeats)):
-        runs["this"].append(worker(spec))
-        if args.baseline:
-            runs["base"].append(worker(spec, args.baseline))
-    b = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items() if v}
-    out["hopping"] = b
-    rows = [[label, f"{r['wall_s']:.1f}", f"{r['collisions']:.3g}", f"{r['hop_tests']}",
-             f"{r['removed']}", f"{r['wall_s'] / r['collisions'] * 1e6:.1f}"]
-            for k, label in (("this", "this tree"), ("base", "baseline")) if k in b
-            for r in [b[k]]]
-    text = table(["engine", "wall (s)", "collisions", "hopping tests", "removed",
-                  "us per collision"], rows)
-    if "base" in b:
-        same = all(r["collisions"] == b["this"]["collisions"] and
-                   r["positions_checksum"] == b["this"]["positions_checksum"]
-                   for r in runs["this"] + runs["base"])
-        text += (f"\n\nThis tree / baseline: {b['base']['wall_s'] / b['this']['wall_s']:.2f}x "
-                 f"faster; same collisions and positions in every run: {same}.")
-    return text
+    """The hopping schedules (kappa = 0.2, v0 = 10) at L = 1250 to 2e6 t_c, this tree
+    against the baseline, alternating: the paper's (every moving particle every 100
+    collisions: past 1e5 t_c its test is most of the cost) and the per-particle one
+    (each particle after each of its collisions); each pair must make the same run."""
+    base = {"case": "shock", "box": 400.0 if args.quick else 1250.0, "v0": 10.0,
+            "t_end": 1e5 if args.quick else 2e6, "fingerprint": True}
+    schedules = (("paper's schedule", {"kappa": 0.2, "every": 100, "scope": "system"}),
+                 ("per-particle schedule", {"kappa": 0.2, "every": 1, "scope": "particle"}))
+    rows, notes = [], []
+    for name, hop in schedules:
+        spec = {**base, "hopping": hop}
+        runs = {"this": [], "base": []}
+        for _ in range(max(1, args.repeats)):
+            runs["this"].append(worker(spec))
+            if args.baseline:
+                runs["base"].append(worker(spec, args.baseline))
+        b = {k: min(v, key=lambda r: r["wall_s"]) for k, v in runs.items() if v}
+        out[f"hopping {name}"] = b
+        rows += [[name, label, f"{r['wall_s']:.1f}", f"{r['collisions']:.3g}",
+                  f"{r['hop_tests']}", f"{r['removed']}",
+                  f"{r['wall_s'] / r['collisions'] * 1e6:.1f}"]
+                 for k, label in (("this", "this tree"), ("base", "baseline")) if k in b
+                 for r in [b[k]]]
+        if "base" in b:
+            same = all(r["collisions"] == b["this"]["collisions"] and
+                       r["positions_checksum"] == b["this"]["positions_checksum"]
+                       for r in runs["this"] + runs["base"])
+            notes.append(f"{name}: this tree / baseline "
+                         f"{b['base']['wall_s'] / b['this']['wall_s']:.2f}x faster; same "
+                         f"collisions and positions in every run: {same}.")
+    text = table(["schedule", "engine", "wall (s)", "collisions", "hopping tests",
+                  "removed", "us per collision"], rows)
+    return text + ("\n\n" + "\n".join(notes) if notes else "")
 
 
 CASES = {"gas": case_gas, "sizes": case_sizes, "counts": case_counts, "paper": case_paper,

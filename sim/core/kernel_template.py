@@ -857,7 +857,7 @@ def hopping_test_grid(S):
     each one's 25 cells: docs/engine-benchmarks.md). Fills iwork[DIM:DIM + nd] with the
     particles that hop and returns nd. The velocity sums are added in another order
     than hop_decide's, so a particle whose test is within round-off of kappa may go the
-    other way (tests/test_engine.py compares the two on real states)."""
+    other way (tests/test_effects.py compares the two on real states)."""
     c, F, rank = S.c, S.p.F, S.l.rank
     t = S.clock[CLOCK_T]
     side = unit_side(S)
@@ -1036,10 +1036,10 @@ def sift_down_rank(a, lo, root, n, rank):
 def hopping_test_all(S):
     """The paper's schedule: test every moving particle at one instant (every K
     collisions in the system), then remove those that hop, in the order they started
-    moving. The test visits them in memory order, which follows the Morton curve, so
-    that a particle's cells and neighbours are mostly in cache from the one before; in
-    the moving list's order every visit missed the cache (3x slower at 1e6 t_c,
-    docs/engine-benchmarks.md). Scratch iwork[>= N + DIM]."""
+    moving (so the run does not depend on how they were visited). On the unit-square
+    grid when the state has one (sim.core.state.hop_unit_side), else by hop_decide for
+    each, visited in memory order (the Morton curve, so that the cells of one are mostly
+    in cache from the one before). Scratch iwork[>= N + DIM]."""
     S.cnt[C_HOP_TESTS] += 1
     rank = S.l.rank
     nd = 0
