@@ -243,16 +243,20 @@ def _unit_counts(eng, side, select):
     return np.bincount((g[:, 1] * side + g[:, 0])[select], minlength=side * side)
 
 
-@pytest.mark.parametrize("box,boundary", [(100.0, "periodic"), (60.5, "walls")])
-def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary):
+@pytest.mark.parametrize("box,boundary,t,edge", [(100.0, "periodic", 400.0, False),
+                                                 (60.5, "walls", 400.0, False),
+                                                 (30.0, "periodic", 3000.0, True),
+                                                 (24.5, "walls", 3000.0, True)])
+def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary, t, edge):
     """The paper's schedule tests every moving particle at once from a grid of unit
     squares (sim.core.kernel_template.hopping_test_grid); the per-particle scan of the
     25 cells around each (hop_decide) is the definition. Same answers for every moving
     particle of a state with a dense shell (built with nobody removed), at four
     thresholds (a negative one, outside the physical range, makes every particle with
     enough neighbours hop), with a check that many reach the velocity criterion and
-    that both answers occur."""
-    eng = _hopping_engine(box, boundary, kappa=1e9)      # none removed: a dense shell
+    that both answers occur. In the small boxes the gas has reached the periodic seam or
+    the walls (edge: moving particles within a diameter of them)."""
+    eng = _hopping_engine(box, boundary, t=t, kappa=1e9)   # none removed: a dense shell
     k, S = eng._k, eng._state
     side = int(np.ceil(box))
     assert S.c.unit_static.shape == (side * side,)
@@ -264,7 +268,10 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary)
                           _unit_counts(eng, side, ~moving & ~removed))
     assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()      # between tests
     alive = np.flatnonzero(moving & (S.l.rank >= 0))
-    assert len(alive) > 500 and eng.counter("removed") == 0
+    assert len(alive) > min(500, 0.5 * eng.n) and eng.counter("removed") == 0
+    if edge:
+        x = eng.positions()[eng._order[alive]]
+        assert np.sum((x < 1.0) | (x > box - 1.0)) > 20
     # particles with >= 8 others in the 3x3 unit squares around theirs
     counts = _unit_counts(eng, side, ~removed)
     g = np.floor(S.p.F[alive, :2] + S.p.F[alive, 2:4]
@@ -277,7 +284,7 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary)
                   else np.ones(len(alive), bool))
             near[ok] += counts[(gy % side) * side + gx % side][ok]
     dense = int(np.count_nonzero(near - 1 >= 8))
-    assert dense > 50
+    assert dense > (50 if not edge else 10)
     sizes = []
     for kappa in (-10.0, 0.0, 0.2, 1.0):
         S.prm[k.P_HOPPING_KAPPA] = kappa
@@ -287,7 +294,8 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary)
         scan = {int(i) for i in alive if k.hop_decide(S, i)}
         assert grid == scan, (kappa, len(grid), len(scan))
         sizes.append(len(scan))
-    assert sizes[0] > 50 and 0 < sizes[2] < sizes[0] <= dense, (sizes, dense)
+    assert sizes[0] > (50 if not edge else 10) and 0 < sizes[2] < sizes[0] <= dense, \
+        (sizes, dense)
 
 
 def test_the_hopping_grid_and_the_scan_make_the_same_run(monkeypatch):

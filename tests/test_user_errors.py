@@ -311,7 +311,7 @@ def test_an_unreachable_dask_scheduler_fails_at_once(capsys, tmp_path):
 
 def test_memory_is_estimated_before_building(monkeypatch):
     import sim.initial
-    from sim.core.state import n_cells_total, state_bytes
+    from sim.core.state import hop_unit_side, n_cells_total, state_bytes
     # the engine's part is exact: the formula matches the arrays an engine allocates
     small = sim.Scene(name="small", box=120.0, seeds=(1,))
     eng = sim.build_system(small, 1).engine
@@ -320,8 +320,12 @@ def test_memory_is_estimated_before_building(monkeypatch):
         pytest.approx(eng.state_bytes_per_particle * n_small, abs=64 * 20)
     assert sim.initial.memory_estimate(small) > eng.state_bytes_per_particle * n_small
     hop = sim.build_system(small.replace(effects={"hopping": {}}), 1).engine
-    assert state_bytes(hop.n, n_cells_total(hop.nc, 2), 2, hopping=True) == \
+    assert hop._state.c.unit_static.size == 120 * 120      # the paper's schedule's grid
+    assert state_bytes(hop.n, n_cells_total(hop.nc, 2), 2, hopping=True,
+                       unit_side=hop_unit_side(120.0, False, "system")) == \
         pytest.approx(hop.state_bytes_per_particle * hop.n, abs=64 * 20)
+    assert sim.initial.memory_estimate(small.replace(effects={"hopping": {}})) > \
+        hop.state_bytes_per_particle * hop.n
     s = sim.Scene(name="big", box=5000.0, seeds=(1, 2))
     need = sim.initial.memory_estimate(s)
     n = round(0.2 * 5000.0 ** 2 / (np.pi / 4)) + 4      # disks + the impulse
@@ -415,6 +419,19 @@ def test_a_hopeless_run_is_refused_at_once_with_an_estimate(speed, t_stop, words
     e.load_state_dict(state)
     e.run_until(3e4, chunk_events=1 << 12, event_limit=2.5 * n1)
     assert e.counter("events") - n1 == pytest.approx(2 * n1, rel=0.1)
+
+
+def test_a_checkpoint_from_an_older_engine_layout_is_refused_in_one_line():
+    """A state written before an array was added (here: the hopping grid's counts, added
+    on 2026-12-18) names what it lacks and what to do, instead of loading half a state."""
+    gas = ([[0.5, 0.5], [3.0, 3.0]], [[1.0, 0.3], [0.0, 0.0]], 10.0)
+    e = sim.Engine(*gas)
+    e.run_until(100.0)
+    state = e.state_dict()
+    del state["state.c.unit_static"]
+    with pytest.raises(InputError, match="lacks the arrays c.unit_static: it was written "
+                                         "by an older engine layout"):
+        sim.Engine(*gas).load_state_dict(state)
 
 
 def test_speeds_that_would_overflow_and_walls_with_no_room_are_refused():

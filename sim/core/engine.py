@@ -472,10 +472,13 @@ class Engine:
             raise InputError("checkpoint was written for other initial positions (its "
                              "particle order differs)")
         arrays = named_arrays(self._state)
+        missing = [name for name in arrays if f"state.{name}" not in d]
+        if missing:
+            raise InputError(f"checkpoint lacks the arrays {', '.join(missing)}: it was "
+                             "written by an older engine layout; rerun the scene, or resume "
+                             "it with the version that wrote it")
         for name, target in arrays.items():
             key = f"state.{name}"
-            if key not in d:
-                raise InputError(f"checkpoint lacks array {name!r}")
             arr = np.asarray(d[key])
             if arr.shape != target.shape or arr.dtype != target.dtype:
                 raise InputError(f"checkpoint array {name!r} does not match this engine "

@@ -649,7 +649,7 @@ def mark_moving(S, i):
         if HOPPING:
             S.l.rank[i] = S.cnt[C_MOVING]
             if S.c.unit_static.shape[0] > 0:
-                S.c.unit_static[unit_of(S, i, S.clock[CLOCK_T], unit_side(S))] -= 1
+                S.c.unit_static[unit_of_rest(S, i, unit_side(S))] -= 1
         S.cnt[C_MOVING] += 1
 
 
@@ -846,6 +846,17 @@ def unit_of(S, i, t, side):
     idx = 0
     for k in range(DIM - 1, -1, -1):
         idx = idx * side + unit_coord(flight(S.p.F, i, k, t), side)
+    return idx
+
+
+@njit(**HOT)
+def unit_of_rest(S, i, side):
+    """The unit square of a particle that has not moved yet: from its stored position,
+    which is where it has been since the start, whatever the clock says (its velocity
+    may already be the new one when it is taken off the counts)."""
+    idx = 0
+    for k in range(DIM - 1, -1, -1):
+        idx = idx * side + unit_coord(S.p.F[i, k], side)
     return idx
 
 
@@ -1283,7 +1294,7 @@ def setup(S):
             S.c.unit_static[u] = 0
         for i in range(n):
             if not (flags(p, i) & (FL_REMOVED | FL_MOVING)):
-                S.c.unit_static[unit_of(S, i, t, side)] += 1
+                S.c.unit_static[unit_of_rest(S, i, side)] += 1
     for m in range(S.cnt[C_MOVING]):
         i = S.l.moving[m]
         if flags(p, i) & FL_REMOVED:
