@@ -176,7 +176,7 @@ def memory_estimate(scene) -> int:
     rsa_cells = float(max(int(scene.box // 1.0000001), 1)) ** d
     hop = scene.effects.get("hopping")
     side = hop_unit_side(scene.box, scene.boundary == "walls",
-                         (hop or {}).get("scope", "system") if hop is not None else None)
+                         None if hop is None else hop.get("scope", "system"))
     engine = state_bytes(n, n_cells_total(nc, d), d, hop is not None, unit_side=side)
     return int(engine + n * (64 * d + 64) + 8 * rsa_cells)
 

@@ -275,7 +275,7 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     assert np.all(np.diff(share) > 0) and np.all(np.diff(speed) < 0)
     assert share[-1] >= whole > 0.99
     t_delta = _late.delta_crossover_time(ens)
-    here = int(np.argmin(np.abs(np.log(t / t_delta))))
+    here = _late.nearest_sample(t, t_delta)
     assert speed[here - 1] > _late.DELTA_FACTOR > speed[here + 1]
 
 
@@ -301,13 +301,9 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
         assert abs(np.log(t[k] / _late.delta_crossover_time(ens))) < np.log(3.0)
         assert np.all(np.diff(slope[k:]) > 0), slope
         last[scene.effects["hopping"]["scope"]] = slope[-1]
-
-        def window(lo, hi):
-            i, j = (int(np.argmin(np.abs(np.log(ens.t / x)))) for x in (lo, hi))
-            return tuple(ens.mean(q)[j] - ens.mean(q)[i]
-                         for q in ("removed", "collisions", "delta_rule"))
-        rem0, coll0, _ = window(1e6, 1e7)
-        rem1, coll1, elastic1 = window(1e7, scene.t_end)
+        names = ("removed", "collisions", "delta_rule")
+        rem0, coll0, _ = _late.change_over(ens, names, 1e6, 1e7)
+        rem1, coll1, elastic1 = _late.change_over(ens, names, 1e7, scene.t_end)
         assert rem1 / coll1 < 0.1 * rem0 / coll0
         assert elastic1 / coll1 > 0.999
     assert last["particle"] > 1 / 3 + 0.02 and last["system"] > 0.3, last

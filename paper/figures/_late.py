@@ -55,6 +55,18 @@ def delta_crossover_time(ens):
     return float(ens.t[hit[0]]) if hit.size else None
 
 
+def nearest_sample(t, x) -> int:
+    """Index of the sample time in `t` nearest to x on a log scale."""
+    return int(np.argmin(np.abs(np.log(t / x))))
+
+
+def change_over(ens, names, lo, hi) -> tuple:
+    """How much the ensemble means of the observables `names` grow from the sample
+    nearest t = lo to the one nearest hi (t in t_c)."""
+    i, j = nearest_sample(ens.t, lo), nearest_sample(ens.t, hi)
+    return tuple(float(ens.mean(q)[j] - ens.mean(q)[i]) for q in names)
+
+
 def floor_by_window(ens, b):
     """At the centre of each window of the local exponents `b` (from :func:`exponents`):
     the front's speed over delta (:func:`front_speed_over_delta`) and the share of the
@@ -69,7 +81,7 @@ def floor_by_window(ens, b):
     coll, floor = ens.mean("collisions"), ens.mean("delta_rule")
     rows = []
     for tc, lo, hi in zip(b.t, b.lo, b.hi):
-        i, j, k = (int(np.argmin(np.abs(np.log(t / x)))) for x in (lo, hi, tc))
+        i, j, k = (nearest_sample(t, x) for x in (lo, hi, tc))
         n = coll[j] - coll[i]
         rows.append((float(tc), float(v[k]), float((floor[j] - floor[i]) / n) if n > 0
                      else float("nan")))

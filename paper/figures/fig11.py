@@ -26,17 +26,15 @@ LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
 def _per_decade(ens, t_end) -> str:
     """Removals, collisions and the delta rule's share of the collisions in each decade
     of the clean window (means over the runs): when the hopping stops and why."""
-    t = ens.t
-    rem, coll, dr = (ens.mean(k) for k in ("removed", "collisions", "delta_rule"))
     parts = []
     for e in range(1, 9):
         hi, lo = 10.0 ** e, 10.0 ** (e - 1)
-        if hi > t_end * 1.0001 or lo < t[0] * 0.9999:
+        if hi > t_end * 1.0001 or lo < ens.t[0] * 0.9999:
             continue
-        i, j = (int(np.argmin(np.abs(np.log(t / x)))) for x in (lo, hi))
-        dc = coll[j] - coll[i]
-        share = (dr[j] - dr[i]) / dc if dc > 0 else float("nan")
-        parts.append(f"1e{e}: {rem[j] - rem[i]:.0f}, {dc:.3g}, {share:.3f}")
+        rem, dc, ddr = _late.change_over(ens, ("removed", "collisions", "delta_rule"),
+                                         lo, hi)
+        share = ddr / dc if dc > 0 else float("nan")
+        parts.append(f"1e{e}: {rem:.0f}, {dc:.3g}, {share:.3f}")
     return "; ".join(parts) or "n/a (no whole decade in the clean window)"
 
 

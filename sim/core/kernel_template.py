@@ -1275,6 +1275,14 @@ def setup(S):
         cell = flat_cell(p, i, nc)
         p.I[i, I_CELL] = cell
         cell_link(S, i, cell)
+    if HOPPING and S.c.unit_static.shape[0] > 0:
+        # every particle counts as at rest here; mark_moving below takes the moving off
+        side = unit_side(S)
+        for u in range(S.c.unit_static.shape[0]):
+            S.c.unit_static[u] = 0
+        for i in range(n):
+            if not (flags(p, i) & (FL_REMOVED | FL_MOVING)):
+                S.c.unit_static[unit_of_rest(S, i, side)] += 1
     rate = 0.0
     for i in range(n):
         if flags(p, i) & FL_REMOVED:
@@ -1288,13 +1296,6 @@ def setup(S):
         if moving:
             mark_moving(S, i)
             rate += speed * nc / box          # cell crossings per unit time
-    if HOPPING and S.c.unit_static.shape[0] > 0:
-        side = unit_side(S)
-        for u in range(S.c.unit_static.shape[0]):
-            S.c.unit_static[u] = 0
-        for i in range(n):
-            if not (flags(p, i) & (FL_REMOVED | FL_MOVING)):
-                S.c.unit_static[unit_of_rest(S, i, side)] += 1
     for m in range(S.cnt[C_MOVING]):
         i = S.l.moving[m]
         if flags(p, i) & FL_REMOVED:
