@@ -240,8 +240,16 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     visco = long["viscoelastic, long"]
     assert 0.4 * visco.box > 380.0 * (1e7 / 6e5) ** 0.343 and visco.t_end == 1e7
     hop = [s for _, s in FIGURES[11].scenes("paper")]
-    assert all(s.box >= 2400.0 and s.t_end >= 10 ** 7.5 for s in hop)
+    assert all(s.box >= 2400.0 and s.t_end >= 10 ** 7.5 for s in hop if s.delta == 1e-4)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
+    # at smaller delta the paper's schedule to 1e8 (1e-5) and 1e9 t_c (1e-6, 1e-7), 4
+    # seeds each, and per particle at 1e-6 to 1e8 t_c
+    small = {(s.delta, s.effects["hopping"]["scope"]): s for s in hop if s.delta < 1e-4}
+    assert set(small) == {(1e-5, "system"), (1e-6, "system"), (1e-7, "system"),
+                          (1e-6, "particle")}
+    assert all(len(s.seeds) >= 4 for (_, scope), s in small.items() if scope == "system")
+    assert [small[d, "system"].t_end for d in (1e-5, 1e-6, 1e-7)] == [1e8, 1e9, 1e9]
+    assert small[1e-6, "particle"].t_end == 1e8
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
     assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
     assert any("viscoelastic" in s.effects for s in d3)
@@ -280,7 +288,8 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
 
 
 def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
-    """Figure 11's bundled runs (2 seeds a schedule, the front below 0.4 L to the end):
+    """Figure 11's bundled runs at delta = 1e-4 (2 seeds a schedule, the front below 0.4 L to
+    the end):
     the exponent of R has its minimum within a factor 3 of t_delta and rises in every
     half decade after it, to 0.325 by 3.2e7 t_c with the paper's schedule and past 1/3
     per particle (0.371 over 3.2e7-1e8 t_c); after 1e7 t_c the removals per collision
@@ -292,6 +301,8 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
 
     last = {}
     for v, scene in FIGURES[11].scenes("paper"):
+        if scene.delta != 1e-4:
+            continue
         ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
         assert _late.clean_end(ens) == pytest.approx(scene.t_end)
         a = _late.exponents(ens, "radius", 10.0, scene.t_end)
@@ -307,6 +318,69 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
         assert rem1 / coll1 < 0.1 * rem0 / coll0
         assert elastic1 / coll1 > 0.999
     assert last["particle"] > 1 / 3 + 0.02 and last["system"] > 0.3, last
+
+
+def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
+    """Figure 11's runs of the paper's schedule at delta = 1e-5, 1e-6 and 1e-7 (4 seeds
+    each, the front below 0.4 L to the end). Until a run's own t_delta the exponent of R
+    does not depend on delta: in every window from 1e4 t_c that ends by the larger
+    delta's t_delta the two agree within 4 standard errors of their difference or 0.003
+    (the boxes, so the packings, differ); t_delta moves more than tenfold later per
+    decade of delta (6.3e6 and 7.9e7 t_c; not reached by 1e9 t_c at 1e-7). At 1e-7
+    the exponent falls in every half decade from 1e4 to 1e8 t_c, from 0.226 through
+    the paper's 0.18 to 0.120 (3.2e7-1e8 t_c), and a constant exponent is excluded over
+    the last five windows (to 1e9 t_c), while the fall slows: the decay test's c1
+    (1/alpha = c0 + c1 ln t) is lower over the second half of the windows than over the
+    first by more than 5 of its errors (0.32 against 0.60). The per-particle schedule
+    at 1e-6 follows another, flatter curve (0.233 over 3.2e7-1e8 t_c)."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from paper.figures.fig11 import PURE_FROM
+    from sim import load_ensemble
+
+    a, t_delta = {}, {}
+    for v, scene in FIGURES[11].scenes("paper"):
+        if scene.delta == 1e-4:
+            continue
+        ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
+        assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+        key = scene.delta if scene.effects["hopping"]["scope"] == "system" else "particle"
+        a[key] = _late.exponents(ens, "radius", 10.0, scene.t_end)
+        t_delta[key] = _late.delta_crossover_time(ens)
+    assert t_delta[1e-7] is None and 10 * t_delta[1e-5] < t_delta[1e-6] < 1e9
+    for big, small in ((1e-5, 1e-6), (1e-6, 1e-7)):
+        x, y = a[big], a[small]
+        n = min(len(x.t), len(y.t))
+        assert np.allclose(x.t[:n], y.t[:n])
+        w = (x.t[:n] >= PURE_FROM) & (x.hi[:n] <= t_delta[big] * 1.0001)
+        diff = np.abs(x.slope[:n] - y.slope[:n])[w]
+        sigma = np.hypot(x.err[:n], y.err[:n])[w]
+        assert w.sum() >= 5 and np.all(diff < np.maximum(4 * sigma, 0.003)), (big, diff)
+    y = a[1e-7]
+    pure = (y.t >= PURE_FROM) & (y.hi <= 1e8 * 1.0001)
+    slope = y.slope[pure]
+    assert np.all(np.diff(slope) < 0) and slope[0] > 0.22 and slope[-1] < 0.125, slope
+    i = np.flatnonzero(y.t >= PURE_FROM)
+    tail = np.zeros(len(y.t), bool)
+    tail[i[-5:]] = True
+    assert _late.decay(y, tail).chi2_const > 50
+    first, second = (np.zeros(len(y.t), bool) for _ in range(2))
+    first[i[: (len(i) + 1) // 2]] = True
+    second[i[len(i) // 2:]] = True
+    d1, d2 = _late.decay(y, first), _late.decay(y, second)
+    assert d1.c1 - d2.c1 > 5 * np.hypot(d1.c1_err, d2.c1_err), (d1, d2)
+    # per particle (delta = 1e-6, to 1e8 t_c, t_delta not reached) another curve: it
+    # too falls in every half decade, but by at most 0.01 after 1e5 t_c, and lies above
+    # the paper's schedule by a gap that grows to more than 0.1 (0.113 over 3.2e7-1e8)
+    p = a["particle"]
+    assert t_delta["particle"] is None
+    late = p.t >= PURE_FROM
+    n = int(late.sum())
+    assert np.all(np.diff(p.slope[late]) < 0)
+    assert np.all(np.diff(p.slope[p.t >= 1e5]) > -0.01)
+    assert np.allclose(p.t[late], y.t[y.t >= PURE_FROM][:n])
+    gap = p.slope[late] - y.slope[y.t >= PURE_FROM][:n]
+    assert np.all(np.diff(gap) > -0.002) and gap[-1] > 0.1, gap
 
 
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():

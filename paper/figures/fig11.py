@@ -1,10 +1,12 @@
 """Beyond the paper: hopping out of the plane at late times - is the paper's t^0.18 a
 regime or a passing value, and why do the two test schedules differ? Local exponent of R
-per half decade for the paper's schedule (all moving particles every 100 collisions)
-and the per-particle one (each particle after each of its own collisions), with where,
-when and how fast the removed particles were. At paper scale 1.5 decades beyond the
-paper's 1e6 t_c with its schedule, two with the per-particle one (LONG_PAPER,
-LONG_PER_PARTICLE)."""
+per half decade for the paper's schedule (all moving particles tested every 100
+collisions) and the per-particle one (each particle after each of its own collisions),
+with where, when and how fast the removed particles were. At paper scale: at the
+paper's delta = 1e-4, 1.5 decades beyond the paper's 1e6 t_c with its schedule and two
+with the per-particle one (LONG_PAPER, LONG_PER_PARTICLE); at delta = 1e-5, 1e-6 and
+1e-7, where the delta rule takes over later, the paper's schedule to 1e8 and 1e9 t_c
+(SMALL_DELTA, SMALLER_DELTA), and the per-particle one at 1e-6 to 1e8 t_c."""
 from __future__ import annotations
 
 import numpy as np
@@ -21,6 +23,45 @@ from . import _late
 # decade short of the per-particle schedule's 1e8 t_c
 LONG_PAPER = {"box": 2400.0, "t_end": 10 ** 7.5, "seeds": (1, 2), "n_samples": 76}
 LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
+# the paper's schedule at smaller delta, where the delta rule takes over later (t_delta
+# ~ delta^-1.1): before t_delta the removals keep the blast small (1e4 moving at 1e6
+# t_c), so these runs are cheap (5-15 one-core minutes); the mean fronts at t_end, 411
+# (delta = 1e-5, L = 1400, 1e8 t_c), 532 and 482 (1e-6 and 1e-7, L = 1600, 1e9 t_c),
+# stay below 0.4 L
+SMALL_DELTA = {"box": 1400.0, "t_end": 1e8, "n_samples": 81, "seeds": (1, 2, 3, 4)}
+SMALLER_DELTA = {**SMALL_DELTA, "box": 1600.0, "t_end": 1e9, "n_samples": 91}
+# the per-particle schedule's front runs ahead (293 at 1e6 t_c at delta = 1e-4)
+PER_PARTICLE_SMALLER_DELTA = {**LONG_PER_PARTICLE, "box": 2800.0}
+
+
+PURE_FROM = 1e4     # the hopping regime's windows start here (after the rim forms)
+
+
+def _before(a, t_delta):
+    """Mask of the windows of `a` from PURE_FROM t_c that end by t_delta (all of them
+    without a crossover): where the delta rule has not yet changed alpha (the runs at
+    1e-5, 1e-6 and 1e-7 agree there, docs/asymptotics.md)."""
+    end = np.inf if t_delta is None else t_delta * 1.0001
+    return (a.t >= PURE_FROM) & (a.hi <= end)
+
+
+def _decay_row(a, window) -> str:
+    """The decay test of alpha (fitting.decay_test: c1 = 0 for a constant exponent; a
+    constant c1 > 0 means R ~ (ln t)^(1/c1), c1 = 1 BCK's R ~ ln t) in `window`, over
+    all of it and over its first and second half apart (a c1 that changes says neither
+    law holds)."""
+    i = np.flatnonzero(window)
+    parts = []
+    for name, w in (("all", i), ("first half", i[: (len(i) + 1) // 2]),
+                    ("second half", i[len(i) // 2:])):
+        mask = np.zeros(len(a.t), bool)
+        mask[w] = True
+        d = _late.decay(a, mask)
+        if d is None:
+            return "n/a (fewer than three windows)" if name == "all" else "; ".join(parts)
+        parts.append(f"{name} ({a.t[w[0]]:.2g}-{a.t[w[-1]]:.2g}): c1 = {fmt(d.c1, d.c1_err)}, "
+                     f"chi2 of a constant {d.chi2_const:.3g} ({d.dof} dof)")
+    return "; ".join(parts)
 
 
 def _per_decade(ens, t_end) -> str:
@@ -45,15 +86,24 @@ class HoppingLongFigure(Figure):
     paper_scene = False
     name = "fig11_hopping_long"
     title = "beyond the paper: hopping at late times"
-    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: 1.5-2 "
-             "decades more, where the delta rule takes over, and what each test schedule "
-             "removes")
+    claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: 1.5-3 "
+             "decades more, at the paper's delta, where the delta rule takes over, and at "
+             "smaller delta, where it does so later; and what each test schedule removes")
     scene = "hop_long"
     variants = (
         Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
         Variant("per-particle schedule, v0 = 10",
                 {"effects": {"hopping": {"scope": "particle", "every": 1}}},
                 paper=LONG_PER_PARTICLE),
+        Variant("paper's schedule, delta = 1e-5", {"delta": 1e-5}, paper=SMALL_DELTA,
+                scales=("paper",)),
+        Variant("paper's schedule, delta = 1e-6", {"delta": 1e-6}, paper=SMALLER_DELTA,
+                scales=("paper",)),
+        Variant("paper's schedule, delta = 1e-7", {"delta": 1e-7}, paper=SMALLER_DELTA,
+                scales=("paper",)),
+        Variant("per-particle schedule, delta = 1e-6",
+                {"delta": 1e-6, "effects": {"hopping": {"scope": "particle", "every": 1}}},
+                paper=PER_PARTICLE_SMALLER_DELTA, scales=("paper",)),
     )
 
     def compute(self, ctx):
@@ -84,6 +134,8 @@ class HoppingLongFigure(Figure):
                 numbers[f"{lab}: alpha over the last three half decades"] = ", ".join(
                     fmt(x, e) for x, e in zip(a.slope[late][-3:], a.err[late][-3:]))
             t_delta = _late.report_delta_crossover(numbers, lab, ens)
+            numbers[f"{lab}: alpha from 1e4 t_c to t_delta (or the end), 1/alpha = "
+                    "c0 + c1 ln t"] = _decay_row(a, _before(a, t_delta))
             curves.append({"label": v.label, "key": k, "t_clean": t_end, "t_delta": t_delta})
             numbers[f"{lab}: per decade ending at t: removed, collisions, share of them "
                     "under the delta rule"] = _per_decade(ens, t_end)
