@@ -227,7 +227,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
     R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
     L = 120 and 200, the elastic blasts, hopping to 3.2e7 t_c (the paper's schedule)
-    and 1e8 t_c (per particle); and
+    and 1e8 t_c (per particle) at delta = 1e-4 and to 1e8-1e9 t_c at smaller delta; and
     every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
     scene's hash, so that --reuse redraws them without running anything."""
     from paper.figure import bundled_ensemble_path

@@ -25,12 +25,13 @@ LONG_PAPER = {"box": 2400.0, "t_end": 10 ** 7.5, "seeds": (1, 2), "n_samples": 7
 LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
 # the paper's schedule at smaller delta, where the delta rule takes over later (t_delta
 # ~ delta^-1.1): before t_delta the removals keep the blast small (1e4 moving at 1e6
-# t_c), so these runs are cheap (5-15 one-core minutes); the mean fronts at t_end, 411
+# t_c), so these runs are cheap (5-18 one-core minutes); the mean fronts at t_end, 411
 # (delta = 1e-5, L = 1400, 1e8 t_c), 532 and 482 (1e-6 and 1e-7, L = 1600, 1e9 t_c),
 # stay below 0.4 L
 SMALL_DELTA = {"box": 1400.0, "t_end": 1e8, "n_samples": 81, "seeds": (1, 2, 3, 4)}
 SMALLER_DELTA = {**SMALL_DELTA, "box": 1600.0, "t_end": 1e9, "n_samples": 91}
-# the per-particle schedule's front runs ahead (293 at 1e6 t_c at delta = 1e-4)
+# the per-particle schedule's front runs ahead: 293 at 1e6 t_c at delta = 1e-4, 933 at 1e8
+# t_c at delta = 1e-6 (0.4 L = 1120)
 PER_PARTICLE_SMALLER_DELTA = {**LONG_PER_PARTICLE, "box": 2800.0}
 
 
