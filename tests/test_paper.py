@@ -243,13 +243,15 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     assert all(s.box >= 2400.0 and s.t_end >= 10 ** 7.5 for s in hop if s.delta == 1e-4)
     assert {s.effects["hopping"]["scope"] for s in hop} == {"system", "particle"}
     # at smaller delta the paper's schedule to 1e8 (1e-5) and 1e9 t_c (1e-6, 1e-7), 4
-    # seeds each, and per particle at 1e-6 to 1e8 t_c
-    small = {(s.delta, s.effects["hopping"]["scope"]): s for s in hop if s.delta < 1e-4}
-    assert set(small) == {(1e-5, "system"), (1e-6, "system"), (1e-7, "system"),
-                          (1e-6, "particle")}
-    assert all(len(s.seeds) >= 4 for (_, scope), s in small.items() if scope == "system")
-    assert [small[d, "system"].t_end for d in (1e-5, 1e-6, 1e-7)] == [1e8, 1e9, 1e9]
-    assert small[1e-6, "particle"].t_end == 1e8
+    # seeds each, with the viscoelastic law to 1e8 t_c, and per particle at 1e-6 to 1e8
+    small = {(s.delta, s.effects["hopping"]["scope"], "viscoelastic" in s.effects): s
+             for s in hop if s.delta < 1e-4}
+    assert set(small) == {(1e-5, "system", False), (1e-6, "system", False),
+                          (1e-7, "system", False), (1e-6, "particle", False),
+                          (1e-7, "system", True)}
+    assert all(len(s.seeds) >= 4 for (_, scope, _), s in small.items() if scope == "system")
+    assert [small[d, "system", False].t_end for d in (1e-5, 1e-6, 1e-7)] == [1e8, 1e9, 1e9]
+    assert small[1e-6, "particle", False].t_end == small[1e-7, "system", True].t_end == 1e8
     d3 = [s for _, s in FIGURES[12].scenes("paper")]
     assert all(s.dim == 3 for s in d3) and {s.delta for s in d3} == {1e-4, 1e-5, 1e-6}
     assert any("viscoelastic" in s.effects for s in d3)
@@ -340,7 +342,7 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
 
     a, t_delta = {}, {}
     for v, scene in FIGURES[11].scenes("paper"):
-        if scene.delta == 1e-4:
+        if scene.delta == 1e-4 or "viscoelastic" in scene.effects:
             continue
         ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
         assert _late.clean_end(ens) == pytest.approx(scene.t_end)
@@ -381,6 +383,40 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     assert np.allclose(p.t[late], y.t[y.t >= PURE_FROM][:n])
     gap = p.slope[late] - y.slope[y.t >= PURE_FROM][:n]
     assert np.all(np.diff(gap) > -0.002) and gap[-1] > 0.1, gap
+
+
+
+def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rule():
+    """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, L = 1600,
+    4 seeds, to 1e8 t_c): the exponent falls, but less and less (by less than 0.005 a
+    half decade after 1e6 t_c) to about 0.146 over 3.2e7-1e8 t_c, above the delta
+    rule's curve at 1e-7 in every window after 1e5 t_c and by more than 0.02 at the
+    end; the decay test's c1 falls from 0.50 to 0.13, a quarter of it or less."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from paper.figures.fig11 import PURE_FROM
+    from sim import load_ensemble
+
+    a = {}
+    for v, scene in FIGURES[11].scenes("paper"):
+        if scene.delta == 1e-7:
+            ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
+            assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+            a["viscoelastic" in scene.effects] = _late.exponents(ens, "radius", 10.0, 1e8)
+    visco, step = a[True], a[False]
+    assert np.allclose(visco.t, step.t)
+    after = visco.t >= 1e5
+    assert np.all(visco.slope[after] > step.slope[after])
+    assert visco.slope[-1] - step.slope[-1] > 0.02
+    late = visco.t >= 1e6
+    assert np.all(np.diff(visco.slope[visco.t >= PURE_FROM]) < 0.002)
+    assert np.all(np.abs(np.diff(visco.slope[late])) < 0.005), visco.slope[late]
+    i = np.flatnonzero(visco.t >= PURE_FROM)
+    first, second = (np.zeros(len(visco.t), bool) for _ in range(2))
+    first[i[: (len(i) + 1) // 2]] = True
+    second[i[len(i) // 2:]] = True
+    d1, d2 = _late.decay(visco, first), _late.decay(visco, second)
+    assert d2.c1 < 0.35 * d1.c1, (d1, d2)
 
 
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():

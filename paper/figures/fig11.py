@@ -6,7 +6,8 @@ with where, when and how fast the removed particles were. At paper scale: at the
 paper's delta = 1e-4, 1.5 decades beyond the paper's 1e6 t_c with its schedule and two
 with the per-particle one (LONG_PAPER, LONG_PER_PARTICLE); at delta = 1e-5, 1e-6 and
 1e-7, where the delta rule takes over later, the paper's schedule to 1e8 and 1e9 t_c
-(SMALL_DELTA, SMALLER_DELTA), and the per-particle one at 1e-6 to 1e8 t_c."""
+(SMALL_DELTA, SMALLER_DELTA), with the viscoelastic law to 1e8 t_c (VISCOELASTIC), and
+the per-particle one at 1e-6 to 1e8 t_c."""
 from __future__ import annotations
 
 import numpy as np
@@ -30,6 +31,9 @@ LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
 # stay below 0.4 L
 SMALL_DELTA = {"box": 1400.0, "t_end": 1e8, "n_samples": 81, "seeds": (1, 2, 3, 4)}
 SMALLER_DELTA = {**SMALL_DELTA, "box": 1600.0, "t_end": 1e9, "n_samples": 91}
+# the viscoelastic law (r -> 1 as the impact speed falls) with a floor of 1e-7 in the
+# delta = 1e-6/1e-7 box: few collisions (2.6e6 to 1e8 t_c), front 407 at 1e8 t_c
+VISCOELASTIC = {**SMALLER_DELTA, "t_end": 1e8, "n_samples": 81}
 # the per-particle schedule's front runs ahead: 293 at 1e6 t_c at delta = 1e-4, 933 at 1e8
 # t_c at delta = 1e-6 (0.4 L = 1120)
 PER_PARTICLE_SMALLER_DELTA = {**LONG_PER_PARTICLE, "box": 2800.0}
@@ -102,6 +106,8 @@ class HoppingLongFigure(Figure):
                 scales=("paper",)),
         Variant("paper's schedule, delta = 1e-7", {"delta": 1e-7}, paper=SMALLER_DELTA,
                 scales=("paper",)),
+        Variant("paper's schedule, viscoelastic, delta = 1e-7", _late.viscoelastic(1e-7),
+                paper=VISCOELASTIC, scales=("paper",)),
         Variant("per-particle schedule, delta = 1e-6",
                 {"delta": 1e-6, "effects": {"hopping": {"scope": "particle", "every": 1}}},
                 paper=PER_PARTICLE_SMALLER_DELTA, scales=("paper",)),
