@@ -289,6 +289,20 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     assert speed[here - 1] > _late.DELTA_FACTOR > speed[here + 1]
 
 
+def _hopping_bundles(keep):
+    """(scene, ensemble) for each of figure 11's paper-scale variants whose scene `keep`
+    accepts, from its bundle, checked clean (front below 0.4 L) to its t_end."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late
+    from sim import load_ensemble
+
+    for v, scene in FIGURES[11].scenes("paper"):
+        if keep(scene):
+            ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
+            assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+            yield scene, ens
+
+
 def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
     """Figure 11's bundled runs at delta = 1e-4 (2 seeds a schedule, the front below 0.4 L to
     the end):
@@ -297,16 +311,10 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
     per particle (0.371 over 3.2e7-1e8 t_c); after 1e7 t_c the removals per collision
     fall more than tenfold (1,031 to 48 a million, and 3,127 to 22) and all but 1e-3 of
     the collisions are elastic under the delta rule."""
-    from paper.figure import bundled_ensemble_path
     from paper.figures import _late
-    from sim import load_ensemble
 
     last = {}
-    for v, scene in FIGURES[11].scenes("paper"):
-        if scene.delta != 1e-4:
-            continue
-        ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
-        assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+    for scene, ens in _hopping_bundles(lambda s: s.delta == 1e-4):
         a = _late.exponents(ens, "radius", 10.0, scene.t_end)
         late = a.t >= 1e3
         t, slope = a.t[late], a.slope[late]
@@ -335,17 +343,12 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     (1/alpha = c0 + c1 ln t) is lower over the second half of the windows than over the
     first by more than 5 of its errors (0.32 against 0.60). The per-particle schedule
     at 1e-6 follows another, flatter curve (0.233 over 3.2e7-1e8 t_c)."""
-    from paper.figure import bundled_ensemble_path
     from paper.figures import _late
-    from paper.figures.fig11 import PURE_FROM
-    from sim import load_ensemble
+    from paper.figures.fig11 import PURE_FROM, decay_halves
 
     a, t_delta = {}, {}
-    for v, scene in FIGURES[11].scenes("paper"):
-        if scene.delta == 1e-4 or "viscoelastic" in scene.effects:
-            continue
-        ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
-        assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+    for scene, ens in _hopping_bundles(
+            lambda s: s.delta < 1e-4 and "viscoelastic" not in s.effects):
         key = scene.delta if scene.effects["hopping"]["scope"] == "system" else "particle"
         a[key] = _late.exponents(ens, "radius", 10.0, scene.t_end)
         t_delta[key] = _late.delta_crossover_time(ens)
@@ -366,10 +369,7 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     tail = np.zeros(len(y.t), bool)
     tail[i[-5:]] = True
     assert _late.decay(y, tail).chi2_const > 50
-    first, second = (np.zeros(len(y.t), bool) for _ in range(2))
-    first[i[: (len(i) + 1) // 2]] = True
-    second[i[len(i) // 2:]] = True
-    d1, d2 = _late.decay(y, first), _late.decay(y, second)
+    (_, d1), (_, d2) = decay_halves(y, y.t >= PURE_FROM)[1:]
     assert d1.c1 - d2.c1 > 5 * np.hypot(d1.c1_err, d2.c1_err), (d1, d2)
     # per particle (delta = 1e-6, to 1e8 t_c, t_delta not reached) another curve: it
     # too falls in every half decade, but by at most 0.01 after 1e5 t_c, and lies above
@@ -385,24 +385,18 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     assert np.all(np.diff(gap) > -0.002) and gap[-1] > 0.1, gap
 
 
-
 def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rule():
     """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, L = 1600,
     4 seeds, to 1e8 t_c): the exponent falls, but less and less (by less than 0.005 a
     half decade after 1e6 t_c) to about 0.146 over 3.2e7-1e8 t_c, above the delta
     rule's curve at 1e-7 in every window after 1e5 t_c and by more than 0.02 at the
     end; the decay test's c1 falls from 0.50 to 0.13, a quarter of it or less."""
-    from paper.figure import bundled_ensemble_path
     from paper.figures import _late
-    from paper.figures.fig11 import PURE_FROM
-    from sim import load_ensemble
+    from paper.figures.fig11 import PURE_FROM, decay_halves
 
     a = {}
-    for v, scene in FIGURES[11].scenes("paper"):
-        if scene.delta == 1e-7:
-            ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
-            assert _late.clean_end(ens) == pytest.approx(scene.t_end)
-            a["viscoelastic" in scene.effects] = _late.exponents(ens, "radius", 10.0, 1e8)
+    for scene, ens in _hopping_bundles(lambda s: s.delta == 1e-7):
+        a["viscoelastic" in scene.effects] = _late.exponents(ens, "radius", 10.0, 1e8)
     visco, step = a[True], a[False]
     assert np.allclose(visco.t, step.t)
     after = visco.t >= 1e5
@@ -411,11 +405,7 @@ def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rul
     late = visco.t >= 1e6
     assert np.all(np.diff(visco.slope[visco.t >= PURE_FROM]) < 0.002)
     assert np.all(np.abs(np.diff(visco.slope[late])) < 0.005), visco.slope[late]
-    i = np.flatnonzero(visco.t >= PURE_FROM)
-    first, second = (np.zeros(len(visco.t), bool) for _ in range(2))
-    first[i[: (len(i) + 1) // 2]] = True
-    second[i[len(i) // 2:]] = True
-    d1, d2 = _late.decay(visco, first), _late.decay(visco, second)
+    (_, d1), (_, d2) = decay_halves(visco, visco.t >= PURE_FROM)[1:]
     assert d2.c1 < 0.35 * d1.c1, (d1, d2)
 
 

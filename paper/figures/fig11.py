@@ -50,18 +50,26 @@ def _before(a, t_delta):
     return (a.t >= PURE_FROM) & (a.hi <= end)
 
 
-def _decay_row(a, window) -> str:
+def decay_halves(a, window) -> list:
     """The decay test of alpha (fitting.decay_test: c1 = 0 for a constant exponent; a
-    constant c1 > 0 means R ~ (ln t)^(1/c1), c1 = 1 BCK's R ~ ln t) in `window`, over
-    all of it and over its first and second half apart (a c1 that changes says neither
-    law holds)."""
+    constant c1 > 0 means R ~ (ln t)^(1/c1), c1 = 1 BCK's R ~ ln t) over the windows
+    `window` (a mask over the windows of `a`), then over its first and its second half
+    apart (sharing the middle window when their number is odd): [(indices, test)] x 3,
+    a test None with fewer than three windows. A c1 that changes between the halves
+    says neither law holds."""
     i = np.flatnonzero(window)
-    parts = []
-    for name, w in (("all", i), ("first half", i[: (len(i) + 1) // 2]),
-                    ("second half", i[len(i) // 2:])):
+    out = []
+    for w in (i, i[: (len(i) + 1) // 2], i[len(i) // 2:]):
         mask = np.zeros(len(a.t), bool)
         mask[w] = True
-        d = _late.decay(a, mask)
+        out.append((w, _late.decay(a, mask)))
+    return out
+
+
+def _decay_row(a, window) -> str:
+    """:func:`decay_halves` as a report row."""
+    parts = []
+    for name, (w, d) in zip(("all", "first half", "second half"), decay_halves(a, window)):
         if d is None:
             return "n/a (fewer than three windows)" if name == "all" else "; ".join(parts)
         parts.append(f"{name} ({a.t[w[0]]:.2g}-{a.t[w[-1]]:.2g}): c1 = {fmt(d.c1, d.c1_err)}, "
