@@ -19,6 +19,9 @@ viscoelastic       viscoelastic spheres (Brilliantov et al. 1996, resummed    LA
                    by Mueller & Poeschel 2011), r(u) -> 1 smoothly as u -> 0
 impulse_points     several impulses (shocks that meet)                        -
 momentum_budget    (a measurement, not physics) the radial-momentum budget    BUDGET
+sizes              particles of several sizes and masses (bidisperse,          SIZES
+                   uniform, lognormal)
+spin               rough particles: angular velocity, tangential restitution  SPIN
 =================  =========================================================  =======
 """
 from __future__ import annotations
@@ -29,11 +32,12 @@ import numpy as np
 
 from shockbase.errors import InputError
 
-from .core.registry import Effect, Param, register
+from .core.registry import Column, Effect, Param, StateArray, register
 
 __all__ = ["AMBIENT", "HOPPING", "RESTITUTION_LAW", "VISCOELASTIC", "IMPULSE_POINTS",
-           "MOMENTUM_BUDGET",
-           "viscoelastic_restitution", "viscoelastic_scale"]
+           "MOMENTUM_BUDGET", "SIZES", "SPIN",
+           "viscoelastic_restitution", "viscoelastic_scale", "sizes_masses", "spin_inertia",
+           "hop_unit_side", "BUDGET_SUMS", "momentum_budget_readout"]
 
 
 # ---- ambient temperature ----------------------------------------------------------------
@@ -92,11 +96,31 @@ AMBIENT = register(Effect(
     ),
     flags_off={"TYPES": False},
     flags=lambda p: {"TYPES": True},
+    flag_bits=("TYPE_I",),
     prepare=_ambient_prepare,
 ))
 
 
 # ---- hopping ----------------------------------------------------------------------------
+def hop_unit_side(box: float, walls: bool, scope: str | None) -> int:
+    """Unit squares per side of the hopping test's grid, 0 for none. The paper's
+    schedule (scope "system") tests every moving particle at once, which the grid makes
+    O(1) a particle; it needs the periodic box to be whole unit squares (the squares are
+    those of floor(x)). Otherwise (the per-particle schedule, or a box of fractional
+    length) the test scans each particle's cells."""
+    if scope != "system":
+        return 0
+    if walls:
+        return int(np.ceil(box))
+    return int(box) if float(box).is_integer() else 0
+
+
+def _hop_units(ctx):
+    """Squares of the hopping grid (0 without one)."""
+    side = hop_unit_side(ctx["box"], ctx["walls"], ctx["params"].get("scope"))
+    return side ** ctx["dim"] if side else 0
+
+
 HOPPING = register(Effect(
     name="hopping",
     doc="A particle with >= 8 neighbours in the 3x3 block of unit grid squares around it "
@@ -116,6 +140,23 @@ HOPPING = register(Effect(
     flags=lambda p: {"HOPPING": True, "HOP_SCOPE": p["scope"]},
     float_slots={"kappa": lambda p, core: p["kappa"]},
     int_slots={"every": lambda p, core: p["every"]},
+    # the 3x3 unit squares around a particle reach 2 cells of side >= 1 away
+    cells_reach=2,
+    removes=True,
+    counters=(("hop_tests", "hopping tests"),),
+    arrays=(
+        StateArray("rank", "each particle's place in the moving list, -1 if it is not "
+                   "moving or was removed", lambda c: (c["n"],), "int32", fill=-1),
+        StateArray("hops", "the particles that hop at one test of the paper's schedule",
+                   lambda c: (c["n"],), "int64"),
+        StateArray("unit_static", "the paper's schedule on a box of whole unit squares: "
+                   "particles at rest in each unit square (kept up to date)",
+                   lambda c: (_hop_units(c),), "int32"),
+        StateArray("unit_moving", "moving particles in each unit square, during a test "
+                   "only (zero between tests)", lambda c: (_hop_units(c),), "int32"),
+        StateArray("unit_vsum", "the sum of their velocities, during a test only",
+                   lambda c: (_hop_units(c), c["dim"])),
+    ),
 ))
 
 
@@ -227,6 +268,51 @@ IMPULSE_POINTS = register(Effect(
 
 
 # ---- the radial-momentum budget (a measurement compiled into the kernel) ----------------
+# its accumulators (kernel constants B_<NAME>, indices into its array "sums"): terms of
+# P_r = sum over moving particles of m v.r_hat (r_hat from the centre, minimum image);
+# each sum carries its Kahan compensation (_C). FRONT = the largest radius of any
+# collision so far.
+BUDGET_SUMS = ("P0", "FLIGHT_CORE", "FLIGHT_CORE_C", "FLIGHT_SHELL", "FLIGHT_SHELL_C",
+               "COLL_CORE", "COLL_CORE_C", "COLL_SHELL", "COLL_SHELL_C", "REMOVED",
+               "REMOVED_C", "FRONT", "MIN_FLIGHT", "MIN_COLL")
+
+
+def momentum_budget_readout(engine, t=None) -> dict:
+    """The radial-momentum budget at absolute time t (default now; engine time unit),
+    in mass * velocity: P (sum over live moving particles of m v.r_hat), P0 (at t = 0),
+    flight_core/flight_shell (completed free flights), flight_open (the flights under
+    way, from their start to t), collision_core/collision_shell, removed, r_front
+    (diameters) and r_split, and the most negative single flight and collision terms
+    seen (>= 0 up to round-off: P_r can only grow).
+    P - P0 = flight_core + flight_shell + flight_open + collisions + removed; every term
+    but flight_open only grows. (``engine.readout("momentum_budget", t)``.)"""
+    s, k = engine._state, engine._k
+    sums = engine.effect_array("momentum_budget", "sums")
+    u0 = engine.effect_array("momentum_budget", "u0")
+    b = {name: float(sums[i]) for i, name in enumerate(BUDGET_SUMS)}
+    t = engine.time if t is None else float(t)
+    d = engine.dim
+    F = s.p.F
+    ids = engine.live_moving_internal()
+    tl = t - s.clock[1]
+    x = F[ids, :d] + F[ids, d:2 * d] * (tl - F[ids, k.T_COL])[:, None]
+    x = x - np.array([s.prm[k.P_MOMENTUM_BUDGET_C0 + j] for j in range(d)])
+    x -= engine.box * np.round(x / engine.box)
+    r = np.sqrt(np.sum(x * x, axis=1))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(r > 0, np.sum(F[ids, d:2 * d] * x, axis=1) / r, 0.0)
+    if engine.has_column("INV_MASS"):
+        inv, col = engine._column_at("INV_MASS")
+        u = u / inv[ids, col]                     # the kernel books m v.r_hat
+    split = s.prm[k.P_MOMENTUM_BUDGET_SHELL] * b["FRONT"]
+    return {"P": float(np.sum(u)), "P0": b["P0"],
+            "flight_core": b["FLIGHT_CORE"], "flight_shell": b["FLIGHT_SHELL"],
+            "flight_open": float(np.sum(u - u0[ids])),
+            "collision_core": b["COLL_CORE"], "collision_shell": b["COLL_SHELL"],
+            "removed": b["REMOVED"], "r_front": b["FRONT"], "r_split": float(split),
+            "min_flight_term": b["MIN_FLIGHT"], "min_collision_term": b["MIN_COLL"]}
+
+
 def _budget_check(params, core):
     if len(params["centre"]) != core["dim"]:
         raise InputError(f"momentum_budget.centre needs {core['dim']} coordinates, got "
@@ -258,4 +344,179 @@ MOMENTUM_BUDGET = register(Effect(
                  "c2": lambda p, core: p["centre"][2] if len(p["centre"]) > 2 else 0.0,
                  "shell": lambda p, core: p["shell_fraction"]},
     check=_budget_check,
+    constants={f"B_{name}": i for i, name in enumerate(BUDGET_SUMS)},
+    arrays=(
+        StateArray("u0", "each particle's m v.r_hat at the start of its current free "
+                   "flight", lambda c: (c["n"],)),
+        StateArray("sums", "the accumulators BUDGET_SUMS", lambda c: (len(BUDGET_SUMS),)),
+    ),
+    readout={"momentum_budget": momentum_budget_readout},
+))
+
+
+# ---- particle sizes and masses ----------------------------------------------------------
+def _mean_d_power(p, dim):
+    """<d^dim> of the size distribution (number-mean diameter 1)."""
+    kind = p["distribution"]
+    if kind == "bidisperse":
+        f, ratio = p["fraction"], p["ratio"]
+        small = 1.0 / ((1.0 - f) + f * ratio)
+        return (1.0 - f) * small ** dim + f * (ratio * small) ** dim
+    w = p["width"]
+    if kind == "uniform":
+        if w == 0.0:
+            return 1.0
+        return ((1.0 + w) ** (dim + 1) - (1.0 - w) ** (dim + 1)) / (2.0 * w * (dim + 1))
+    mu = -0.5 * w * w                           # lognormal with mean 1
+    return math.exp(dim * mu + 0.5 * (dim * w) ** 2)
+
+
+def _sizes_count(p, dim, box, phi):
+    from .initial import particle_volume
+
+    return int(round(phi * box ** dim / (particle_volume(dim) * _mean_d_power(p, dim))))
+
+
+def _sizes_draw(p, dim, n, rng):
+    """n diameters of the distribution, largest first (random sequential addition
+    packs large particles first, which reaches higher packing fractions)."""
+    kind = p["distribution"]
+    if kind == "bidisperse":
+        f, ratio = p["fraction"], p["ratio"]
+        small = 1.0 / ((1.0 - f) + f * ratio)
+        n_large = int(round(f * n))
+        d = np.r_[np.full(n_large, ratio * small), np.full(n - n_large, small)]
+    elif kind == "uniform":
+        d = 1.0 + p["width"] * (2.0 * rng.random(n) - 1.0)
+    else:
+        w = p["width"]
+        z = rng.standard_normal(n)
+        while np.any(np.abs(z) > 3.0):          # truncated at 3 standard deviations
+            bad = np.abs(z) > 3.0
+            z[bad] = rng.standard_normal(int(bad.sum()))
+        d = np.exp(-0.5 * w * w + w * z)
+    return np.sort(d)[::-1].copy()
+
+
+def _sizes_check(params, core):
+    if params.get("distribution") == "uniform" and params["width"] >= 1.0:
+        raise InputError("sizes.width must be < 1 for the uniform distribution (diameters "
+                         "1 - width .. 1 + width)")
+
+
+def _positive_array(a, n, name):
+    a = np.asarray(a, dtype=np.float64)
+    if a.shape != (n,):
+        raise InputError(f"effects.sizes.{name} must have shape ({n},), got {a.shape}")
+    if not np.all(np.isfinite(a)) or np.any(a <= 0):
+        raise InputError(f"effects.sizes.{name} must be finite and > 0")
+    return a
+
+
+def sizes_masses(params, n, dim):
+    """(diameters, masses) (N,) of the sizes effect's engine-level parameters: masses
+    as given, else diameter^mass_exponent ("auto": dim, mass proportional to volume)."""
+    d = _positive_array(params["diameters"], n, "diameters")
+    m = params.get("masses")
+    if m is None or (isinstance(m, str) and m == "optional"):
+        e = params.get("mass_exponent", "auto")
+        e = dim if e == "auto" else e
+        return d, d ** e
+    return d, _positive_array(m, n, "masses")
+
+
+SIZES = register(Effect(
+    name="sizes",
+    doc="Particles of several sizes and masses. Lengths stay in units of the number-mean "
+        "diameter (1); masses in units of the mass of a particle of diameter 1, "
+        "proportional to diameter^mass_exponent ('auto': dim, i.e. to the volume). "
+        "distribution: 'bidisperse' (two species, diameter ratio `ratio` >= 1, number "
+        "fraction `fraction` of the large ones), 'uniform' (diameters uniform in "
+        "1 +- width) or 'lognormal' (ln d normal with standard deviation `width`, mean "
+        "diameter 1, truncated at 3 standard deviations). The impulse particles have "
+        "diameter 1 and mass 1. Pairs touch at r_i + r_j, walls at each radius, cells are "
+        "as wide as the largest particle; the collision keeps the scene's restitution "
+        "rule (normal speed against delta) with the impulse of unequal masses.",
+    params=(
+        Param("distribution", "bidisperse", "-", "size distribution", kind="choice",
+              choices=("bidisperse", "uniform", "lognormal"), level="scene"),
+        Param("ratio", 1.4, "1", "large over small diameter (bidisperse)", lo=1.0,
+              level="scene"),
+        Param("fraction", 0.5, "1", "number fraction of large particles (bidisperse)",
+              lo=0.0, hi=1.0, level="scene"),
+        Param("width", 0.1, "1", "half-width (uniform) or standard deviation of ln d "
+              "(lognormal)", lo=0.0, hi=1.0, level="scene"),
+        Param("mass_exponent", "auto", "1", "mass = diameter^mass_exponent ('auto': dim)",
+              lo=0.0),
+        Param("diameters", None, "diameters", "diameter of each particle",
+              kind="per_particle", level="engine"),
+        Param("masses", "optional", "mass of a unit-diameter particle",
+              "mass of each particle (default: diameter^mass_exponent)",
+              kind="per_particle", level="engine"),
+    ),
+    flags_off={"SIZES": False},
+    flags=lambda p: {"SIZES": True},
+    check=_sizes_check,
+    columns=(
+        Column("RADIUS", "radius (diameters)", hot=True,
+               fill=lambda p, n, dim: 0.5 * sizes_masses(p, n, dim)[0]),
+        Column("INV_MASS", "1 / mass",
+               fill=lambda p, n, dim: 1.0 / sizes_masses(p, n, dim)[1]),
+    ),
+    conflicts=("hopping", "ambient"),
+    count_for_phi=_sizes_count,
+    draw_diameters=_sizes_draw,
+))
+
+
+# ---- spin: rough particles ----------------------------------------------------------------
+def spin_inertia(params, dim) -> float:
+    """The moment-of-inertia factor q (I = q m a^2, a the radius): as given, or for
+    'auto' a uniform disk (1/2) in 2D, a uniform ball (2/5) in 3D."""
+    q = params["inertia"]
+    return (0.5 if dim == 2 else 0.4) if q == "auto" else float(q)
+
+
+def _spin_fill(params, n, dim):
+    w = params.get("omega", "optional")
+    width = 1 if dim == 2 else 3
+    if isinstance(w, str) and w == "optional":
+        return np.zeros((n, width))
+    a = np.asarray(w, dtype=np.float64)
+    if a.size != n * width or a.shape not in ((n,), (n, width)):
+        raise InputError(f"effects.spin.omega must have shape ({n},) in 2D or ({n}, 3) "
+                         f"in 3D, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise InputError("effects.spin.omega must be finite")
+    return a.reshape(n, width)
+
+
+SPIN = register(Effect(
+    name="spin",
+    doc="Rough particles (Walton 1993; Luding, Huthmann, McNamara & Zippelius 1998): "
+        "each particle has an angular velocity (a scalar in 2D, a vector in 3D; radians "
+        "per time unit) and a collision reverses the tangential velocity of the contact "
+        "points by the factor -beta (beta = -1 smooth, 0 sticking contact, +1 perfectly "
+        "rough), while the normal part follows the scene's restitution rule. Linear "
+        "momentum and angular momentum about the contact point are conserved; energy "
+        "is conserved for restitution 1 and beta = +-1. inertia: I = q m a^2 ('auto': "
+        "1/2 for disks, 2/5 for spheres). The angular velocities start at 0 in a scene.",
+    params=(
+        Param("beta", 0.0, "1", "tangential restitution", lo=-1.0, hi=1.0),
+        Param("inertia", "auto", "1", "moment-of-inertia factor q, I = q m a^2", lo=0.0,
+              hi=1.0, lo_open=True),
+        Param("omega", "optional", "radians per time unit",
+              "initial angular velocity of each particle (default 0)",
+              kind="per_particle", level="engine"),
+    ),
+    dims=(2, 3),
+    flags_off={"SPIN": False},
+    flags=lambda p: {"SPIN": True},
+    float_slots={"beta": lambda p, core: p["beta"],
+                 "inertia": lambda p, core: spin_inertia(p, core["dim"])},
+    columns=(Column("OMEGA", "angular velocity", width=lambda dim: 1 if dim == 2 else 3,
+                    fill=_spin_fill),),
+    conflicts=("hopping", "ambient"),
+    readout={"moments_of_inertia": lambda engine: engine._state.prm[
+        engine._k.P_SPIN_INERTIA] * engine.masses * (0.5 * engine.diameters) ** 2},
 ))

@@ -4,7 +4,7 @@
   (:func:`sim.results.export_curve`, the one curve format of :mod:`shockbase.curves`);
 * ``.xyz`` / ``.extxyz``: the snapshots as extended XYZ frames, read by OVITO and by ASE
   (``ase.io.read(path, index=":")``): per particle ``species`` (always ``X``, ASE's
-  dummy element), ``pos`` (diameters; z = 0 in 2D, y = z = 0 in 1D), ``radius`` (0.5),
+  dummy element), ``pos`` (diameters; z = 0 in 2D, y = z = 0 in 1D), ``radius`` (diameters: 0.5, or half of each particle's diameter with the sizes effect),
   ``moving`` (1 once set in motion) and ``type`` (0 plain or E, 1 type I of the ambient
   effect, 2 removed by hopping); per frame ``Time`` (t_c), the box as ``Lattice``
   (2D/1D: the missing sides 1 diameter), ``pbc`` and the units;
@@ -79,13 +79,15 @@ def xyz_text(snaps, scene) -> str:
         xyz[:, :x.shape[1]] = x
         moving = np.asarray(s.moving, bool).astype(int)
         typ = np.asarray(s.type, int)
+        radius = np.full(len(x), 0.5) if s.diameters is None else \
+            0.5 * np.asarray(s.diameters, dtype=float)
         lines.append(str(len(x)))
         lines.append(f'Lattice="{lattice}" Properties=species:S:1:pos:R:3:radius:R:1:'
                      f'moving:I:1:type:I:1 Time={s.t:.10g} pbc="{pbc}" '
                      f'time_unit="t_c" length_unit="particle_diameter" '
                      f'scene="{scene["name"]}"')
-        lines += [f"X {a:.7g} {b:.7g} {c:.7g} 0.5 {m} {t}"
-                  for (a, b, c), m, t in zip(xyz, moving, typ)]
+        lines += [f"X {a:.7g} {b:.7g} {c:.7g} {rad:.7g} {m} {t}"
+                  for (a, b, c), rad, m, t in zip(xyz, radius, moving, typ)]
     return "\n".join(lines) + "\n"
 
 

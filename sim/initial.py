@@ -18,7 +18,8 @@ from numba import njit
 from shockbase.errors import InputError
 
 from .core.engine import Engine
-from .core.state import hop_unit_side, n_cells_total, spatial_order, state_bytes
+from .core.registry import active_columns
+from .core.state import n_cells_total, spatial_order, state_bytes
 from .core.registry import EFFECTS
 from .core.sticky1d import StickyEngine
 
@@ -36,8 +37,9 @@ def number_for_phi(phi: float, box: float, dim: int) -> int:
 
 
 @njit(cache=True)
-def _rsa_fill(pos, n_have, n_want, box, cand, cell_head, nxt, nc):
-    """Random sequential addition: try candidates in order, keep those with no overlap."""
+def _rsa_fill(pos, n_have, n_want, box, cand, cell_head, nxt, nc, diam):
+    """Random sequential addition: try candidates in order, keep those with no overlap
+    (particle k has diameter diam[k]; the cells are at least the largest diameter)."""
     dim = pos.shape[1]
     cs = box / nc
     used = 0
@@ -71,7 +73,8 @@ def _rsa_fill(pos, n_have, n_want, box, cand, cell_head, nxt, nc):
                     elif dx < -0.5 * box:
                         dx += box
                     r2 += dx * dx
-                if r2 < 1.0:
+                contact = 0.5 * (diam[j] + diam[n_have])
+                if r2 < contact * contact:
                     ok = False
                     break
                 j = nxt[j]
@@ -92,17 +95,27 @@ def _rsa_fill(pos, n_have, n_want, box, cand, cell_head, nxt, nc):
 
 
 def random_packing(n: int, box: float, dim: int, rng: np.random.Generator,
-                   fixed: np.ndarray | None = None) -> np.ndarray:
-    """`n` non-overlapping unit-diameter centres, uniform by random sequential addition
-    in the periodic box [0, box)^dim, after the `fixed` centres (which come first in the
-    result). Reproducible for a given generator state."""
+                   fixed: np.ndarray | None = None,
+                   diameters: np.ndarray | None = None) -> np.ndarray:
+    """`n` non-overlapping centres, uniform by random sequential addition in the periodic
+    box [0, box)^dim, after the `fixed` centres (which come first in the result).
+    `diameters`: (len(fixed) + n,) diameters in the order of the result (default 1:
+    unit diameters); the particles are added in that order, so put the largest first.
+    Reproducible for a given generator state."""
     fixed = np.zeros((0, dim)) if fixed is None else np.asarray(fixed, float).reshape(-1, dim)
     total = n + fixed.shape[0]
-    phi = total * particle_volume(dim) / box ** dim
+    if diameters is None:
+        diam = np.ones(total)
+    else:
+        diam = np.asarray(diameters, dtype=np.float64)
+        if diam.shape != (total,) or not np.all(diam > 0):
+            raise InputError(f"diameters must be {total} positive numbers (fixed particles "
+                             f"first), got shape {diam.shape}")
+    phi = particle_volume(dim) * float(np.sum(diam ** dim)) / box ** dim
     if phi > RSA_MAX_PHI[dim]:
         raise InputError(f"packing fraction {phi:.3f} is too dense for random sequential "
                          f"addition in {dim}D (max {RSA_MAX_PHI[dim]})")
-    nc = max(int(box // 1.0000001), 1)
+    nc = max(int(box // (1.0000001 * max(1.0, float(diam.max())))), 1)
     if nc < 3:
         raise InputError(f"box must be larger than 3 diameters, got {box}")
     pos = np.zeros((total, dim))
@@ -111,14 +124,14 @@ def random_packing(n: int, box: float, dim: int, rng: np.random.Generator,
     have = 0
     if fixed.shape[0]:
         have, _ = _rsa_fill(pos, 0, fixed.shape[0], box, np.mod(fixed, box), cell_head,
-                            nxt, nc)
+                            nxt, nc, diam)
         if have != fixed.shape[0]:
             raise InputError("the fixed particles overlap each other")
     tries = 0
     while have < total:
         batch = max(1024, 2 * (total - have))
         cand = rng.random((batch, dim)) * box
-        have, _ = _rsa_fill(pos, have, total, box, cand, cell_head, nxt, nc)
+        have, _ = _rsa_fill(pos, have, total, box, cand, cell_head, nxt, nc, diam)
         tries += batch
         if tries > 200 * total + 10_000:
             raise RuntimeError("random sequential addition made no progress")
@@ -161,8 +174,25 @@ def particles_for(scene) -> int:
     if scene.dim == 1 and scene.lattice_spacing:
         return int(scene.box // scene.lattice_spacing)
     n_imp = (2 * scene.dim if scene.dim > 1 else (2 if scene.impulse == "pair" else 1))
-    return number_for_phi(scene.phi, scene.box, scene.dim) + \
-        n_imp * max(1, len(scene.impulse_points))
+    return background_count(scene) + n_imp * max(1, len(scene.impulse_points))
+
+
+def _size_effect(scene):
+    """(name, params) of the scene's effect that sets particle sizes, or None."""
+    for name, params in scene.effects.items():
+        if EFFECTS[name].draw_diameters is not None:
+            return name, params
+    return None
+
+
+def background_count(scene) -> int:
+    """Background particles of a random packing at the scene's phi (unit diameters, or
+    the size distribution of an effect that sets sizes)."""
+    sized = _size_effect(scene)
+    if sized is None:
+        return number_for_phi(scene.phi, scene.box, scene.dim)
+    name, params = sized
+    return EFFECTS[name].count_for_phi(dict(params), scene.dim, float(scene.box), scene.phi)
 
 
 def memory_estimate(scene) -> int:
@@ -174,10 +204,12 @@ def memory_estimate(scene) -> int:
     d = scene.dim
     nc = int(scene.box // (scene.cell_size * (1.0 + 1e-9)))
     rsa_cells = float(max(int(scene.box // 1.0000001), 1)) ** d
-    hop = scene.effects.get("hopping")
-    side = hop_unit_side(scene.box, scene.boundary == "walls",
-                         None if hop is None else hop.get("scope", "system"))
-    engine = state_bytes(n, n_cells_total(nc, d), d, hop is not None, unit_side=side)
+    walls = scene.boundary == "walls"
+    ctxs = {name: {"n": n, "dim": d, "box": float(scene.box), "walls": walls,
+                   "params": dict(params)} for name, params in scene.effects.items()}
+    engine = state_bytes(n, n_cells_total(nc, d), d,
+                         removes=any(EFFECTS[e].removes for e in scene.effects), ctxs=ctxs,
+                         columns=active_columns(tuple(scene.effects), d))
     return int(engine + n * (64 * d + 64) + 8 * rsa_cells)
 
 
@@ -264,6 +296,7 @@ def initial_state(scene, rng) -> Initial:
     walls = scene.boundary == "walls"
     centre = np.full(d, box / 2)
     centres = None
+    diam = sized = None
     if d == 1 and scene.lattice_spacing:
         pos = lattice_1d(int(box // scene.lattice_spacing), scene.lattice_spacing)
         vel = np.zeros_like(pos)
@@ -287,21 +320,36 @@ def initial_state(scene, rng) -> Initial:
         centres = np.array(points, dtype=float)
         centre = centres.mean(axis=0)
         n_imp = len(ip)
-        n_bg = number_for_phi(scene.phi, box, d)
-        pos = random_packing(n_bg, box, d, rng, fixed=ip)
+        n_bg = background_count(scene)
+        sized = _size_effect(scene)
+        diam = None
+        if sized is not None:
+            name, params = sized
+            diam = np.r_[np.ones(n_imp), EFFECTS[name].draw_diameters(dict(params), d,
+                                                                      n_bg, rng)]
+        pos = random_packing(n_bg, box, d, rng, fixed=ip, diameters=diam)
         # memory order follows space: neighbours in space are neighbours in memory
         bg = pos[n_imp:]
-        pos = np.vstack([ip, bg[spatial_order(bg)]])
+        order = spatial_order(bg)
+        pos = np.vstack([ip, bg[order]])
         vel = np.zeros_like(pos)
         vel[:n_imp] = iv
+        if sized is not None:
+            diam = np.r_[diam[:n_imp], diam[n_imp:][order]]
     if walls:
-        # keep centres half a diameter from the walls
-        inside = np.all((pos >= 0.5) & (pos <= box - 0.5), axis=1)
+        # keep centres a radius from the walls
+        a = 0.5 if diam is None else 0.5 * diam[:, None]
+        inside = np.all((pos >= a) & (pos <= box - a), axis=1)
         inside[:n_imp] = True
         pos, vel = pos[inside], vel[inside]
-    return Initial(positions=pos, velocities=vel, n_impulse=n_imp, centre=centre,
+        diam = None if diam is None else diam[inside]
+    init = Initial(positions=pos, velocities=vel, n_impulse=n_imp, centre=centre,
                    centres=centres if centres is not None and len(centres) > 1 else None,
                    box=box, dim=d, v0=scene.v0)
+    if sized is not None:
+        init.engine_effects[sized[0]] = {"diameters": diam}
+        init.info["phi_actual"] = float(particle_volume(d) * np.sum(diam ** d) / box ** d)
+    return init
 
 
 def build_system(scene, seed: int) -> System:

@@ -66,6 +66,11 @@ class Sample:
         return self.view.velocities[self.ids]
 
     @cached_property
+    def m(self):
+        """(M,) masses of the live moving particles (1 without the sizes effect)."""
+        return self.view.masses[self.ids]
+
+    @cached_property
     def type_I(self):
         """Relative positions of the type-I particles still in the plane (ambient)."""
         sel = np.flatnonzero(self.view.flag("type_I") & ~self.view.flag("removed"))
@@ -76,7 +81,7 @@ class Sample:
 
     @cached_property
     def budget(self):
-        return self.view.momentum_budget(self.t)
+        return self.view.readout("momentum_budget", self.t)
 
     @cached_property
     def per_impulse(self):
@@ -123,12 +128,21 @@ def _radial_momentum(s):
     r = s.r
     with np.errstate(invalid="ignore", divide="ignore"):
         rhat = np.where(r[:, None] > 0, s.x / r[:, None], 0.0)
-    return float(np.sum(s.v * rhat))
+    return float(np.sum(s.m[:, None] * s.v * rhat))
 
 
 def _energy(s):
     live = ~s.view.flag("removed")                  # hopped particles left the plane
-    return float(0.5 * np.sum(s.view.velocities[live] ** 2))
+    return float(0.5 * np.sum(s.view.masses[live, None] * s.view.velocities[live] ** 2))
+
+
+def _energy_rotational(s):
+    omega = s.view.angular_velocities
+    if omega is None:
+        return 0.0
+    live = ~s.view.flag("removed")
+    inertia = s.view.moments_of_inertia
+    return float(0.5 * np.sum(inertia[live, None] * omega[live] ** 2))
 
 
 def _radius_I(s):
@@ -246,7 +260,7 @@ def _momentum_budget(s):
 def _energy_core(s):
     split = s.budget["r_split"]
     core = s.r < split
-    return float(0.5 * np.sum(s.v[core] ** 2))
+    return float(0.5 * np.sum(s.m[core, None] * s.v[core] ** 2))
 
 
 _ENTRIES = [
@@ -259,10 +273,13 @@ _ENTRIES = [
     Observable("moving", "particles", "number of moving particles (removed ones excluded)",
                lambda s: s.view.counter("moving") - s.view.counter("removed")),
     Observable("radial_momentum", "mass * velocity",
-               "sum over moving particles of v . r_hat", _radial_momentum),
+               "sum over moving particles of m v . r_hat", _radial_momentum),
     Observable("energy", "mass * velocity^2",
-               "kinetic energy sum of v^2 / 2 over all particles still in the plane",
-               _energy),
+               "translational kinetic energy, sum of m v^2 / 2 over all particles still "
+               "in the plane", _energy),
+    Observable("energy_rotational", "mass * velocity^2",
+               "rotational kinetic energy, sum of I omega^2 / 2 over all particles still "
+               "in the plane (effect spin; 0 without it)", _energy_rotational),
     Observable("collisions", "collisions", "cumulative pair collisions",
                _counter("collisions")),
     Observable("delta_rule", "collisions",

@@ -55,12 +55,14 @@ __all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "write_
 @dataclass(frozen=True)
 class Snapshot:
     """Positions of every particle at time t (t_c; float32 diameters, wrapped into the
-    box), which have moved, and their type (0 E or plain, 1 type I, 2 removed)."""
+    box), which have moved, their type (0 E or plain, 1 type I, 2 removed), and their
+    diameters (float32; None for unit diameters, the scenes without the sizes effect)."""
 
     t: float
     positions: np.ndarray
     moving: np.ndarray
     type: np.ndarray
+    diameters: np.ndarray | None = None
 
 
 def pack_snapshots(snaps) -> dict:
@@ -70,6 +72,8 @@ def pack_snapshots(snaps) -> dict:
         out[f"snapshot{i}_positions"] = s.positions
         out[f"snapshot{i}_moving"] = s.moving
         out[f"snapshot{i}_type"] = s.type
+        if s.diameters is not None:
+            out[f"snapshot{i}_diameters"] = s.diameters
     return out
 
 
@@ -78,7 +82,9 @@ def unpack_snapshots(arrays) -> list:
     i = 0
     while f"snapshot{i}_t" in arrays:
         snaps.append(Snapshot(float(arrays[f"snapshot{i}_t"]), arrays[f"snapshot{i}_positions"],
-                              arrays[f"snapshot{i}_moving"], arrays[f"snapshot{i}_type"]))
+                              arrays[f"snapshot{i}_moving"], arrays[f"snapshot{i}_type"],
+                              arrays[f"snapshot{i}_diameters"]
+                              if f"snapshot{i}_diameters" in arrays else None))
         i += 1
     return snaps
 

@@ -34,7 +34,10 @@ def _snapshot(view, ts, t_c) -> Snapshot:
     moving = view.flag("moving")
     removed = view.flag("removed")
     typ = np.where(removed, 2, np.where(view.flag("type_I"), 1, 0)).astype(np.int8)
-    return Snapshot(float(ts), x.astype(np.float32), moving, typ)
+    d = view.diameters
+    sized = bool(np.any(d != 1.0))
+    return Snapshot(float(ts), x.astype(np.float32), moving, typ,
+                    d.astype(np.float32) if sized else None)
 
 
 def run_scene(scene: Scene, seed: int | None = None, *, progress=False,

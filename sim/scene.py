@@ -111,6 +111,10 @@ class Scene:
             raise InputError(f"snapshot_times must lie in [0, t_end = {self.t_end:g}]")
         if self.lattice_spacing and self.dim != 1:
             raise InputError("lattice_spacing is for 1D scenes")
+        if self.lattice_spacing and any(registry.EFFECTS[n].draw_diameters is not None
+                                        for n in self.effects):
+            raise InputError("a 1D lattice (lattice_spacing) holds rods of length 1; "
+                             "particle sizes need a random packing (lattice_spacing = 0)")
         if self.lattice_spacing and self.lattice_spacing <= 1:
             raise InputError(f"lattice_spacing must be > 1 (the rod length), got "
                              f"{self.lattice_spacing:g}: rods touching all round the ring "

@@ -36,7 +36,7 @@ def test_budget_closes_to_round_off_and_P_never_decreases():
 def test_single_terms_are_never_negative():
     sy = build_system(Scene(**SMALL), 1)
     sy.engine.run_until(600 * sy.t_c)
-    b = sy.engine.momentum_budget()
+    b = sy.engine.readout("momentum_budget")
     assert b["min_flight_term"] > -1e-15 and b["min_collision_term"] > -1e-15
 
 
@@ -49,7 +49,7 @@ def test_one_collision_by_hand():
     e = Engine(pos, vel, 50.0, restitution=0.5, effects={"momentum_budget": {"centre": c}})
     e.run_until(3.0)
     assert e.collisions == 1
-    b = e.momentum_budget()
+    b = e.readout("momentum_budget")
     # by hand: contact when |x1 + t v - x2| = 1
     dx = pos[1] - pos[0]
     tc = (dx[0] - np.sqrt(1 - dx[1] ** 2))
@@ -74,14 +74,14 @@ def test_budget_is_compiled_out_unless_named_and_changes_no_trajectory():
     plain = Scene(**{**SMALL, "observables": ("radius", "radial_momentum", "collisions")})
     a, b = build_system(plain, 1), build_system(Scene(**SMALL), 1)
     assert not a.engine.config.flags["BUDGET"] and b.engine.config.flags["BUDGET"]
-    assert a.engine.state_dict()["state.bud"].size == 0
+    assert a.engine.state_dict()["state.x.momentum_budget.sums"].size == 0
     for t in (50.0, 600.0):
         a.engine.run_until(t * a.t_c)
         b.engine.run_until(t * b.t_c)
         assert np.array_equal(a.engine.positions(), b.engine.positions())
         assert np.array_equal(a.engine.velocities, b.engine.velocities)
-    with pytest.raises(ValueError, match="without the momentum budget"):
-        a.engine.momentum_budget()
+    with pytest.raises(ValueError, match="without effect .momentum_budget."):
+        a.engine.readout("momentum_budget")
     with pytest.raises(ValueError, match="belongs to"):
         Scene(**SMALL, effects={"momentum_budget": {"centre": [1, 2]}})
 

@@ -259,15 +259,16 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary,
     eng = _hopping_engine(box, boundary, t=t, kappa=1e9)   # none removed: a dense shell
     k, S = eng._k, eng._state
     side = int(np.ceil(box))
-    assert S.c.unit_static.shape == (side * side,)
+    static = eng.effect_array("hopping", "unit_static")
+    assert static.shape == (side * side,)
     removed = (S.p.I[:, k.I_FC] & k.FL_REMOVED) != 0
     moving = np.zeros(eng.n, bool)
     moving[S.l.moving[:S.cnt[k.C_MOVING]]] = True
     # the kept counts of the particles at rest
-    assert np.array_equal(S.c.unit_static,
-                          _unit_counts(eng, side, ~moving & ~removed))
-    assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()      # between tests
-    alive = np.flatnonzero(moving & (S.l.rank >= 0))
+    assert np.array_equal(static, _unit_counts(eng, side, ~moving & ~removed))
+    assert not eng.effect_array("hopping", "unit_moving").any()        # between tests
+    assert not eng.effect_array("hopping", "unit_vsum").any()
+    alive = np.flatnonzero(moving & (eng.effect_array("hopping", "rank") >= 0))
     assert len(alive) > min(500, 0.5 * eng.n) and eng.counter("removed") == 0
     if edge:
         x = eng.positions()[eng._order[alive]]
@@ -289,8 +290,9 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary,
     for kappa in (-10.0, 0.0, 0.2, 1.0):
         S.prm[k.P_HOPPING_KAPPA] = kappa
         nd = k.hopping_test_grid(S)
-        grid = set(S.iwork[2:2 + nd].tolist())
-        assert not S.c.unit_moving.any() and not S.c.unit_vsum.any()
+        grid = set(eng.effect_array("hopping", "hops")[:nd].tolist())
+        assert not eng.effect_array("hopping", "unit_moving").any()
+        assert not eng.effect_array("hopping", "unit_vsum").any()
         scan = {int(i) for i in alive if k.hop_decide(S, i)}
         assert grid == scan, (kappa, len(grid), len(scan))
         sizes.append(len(scan))
@@ -301,11 +303,12 @@ def test_the_hopping_grid_gives_the_scans_answers_on_a_real_state(box, boundary,
 def test_the_hopping_grid_and_the_scan_make_the_same_run(monkeypatch):
     """The whole run is bit for bit the one the scan makes (the scan path forced by
     giving the engine no grid), removals included."""
-    import sim.core.engine as engine_mod
+    import sim.effects as effects_mod
     a = _hopping_engine(100.0, t=600.0)
-    monkeypatch.setattr(engine_mod, "hop_unit_side", lambda box, walls, scope: 0)
+    monkeypatch.setattr(effects_mod, "hop_unit_side", lambda box, walls, scope: 0)
     b = _hopping_engine(100.0, t=600.0)
-    assert a._state.c.unit_static.size > 0 and b._state.c.unit_static.size == 0
+    assert a.effect_array("hopping", "unit_static").size > 0
+    assert b.effect_array("hopping", "unit_static").size == 0
     assert a.counter("removed") > 50
     assert a.counter("removed") == b.counter("removed")
     assert np.array_equal(a.removed_ids, b.removed_ids)

@@ -71,7 +71,7 @@ def engine_sequence(eng, n_coll, t_max=1e9):
     while len(seq) < n_coll:
         c0 = eng.collisions
         status = eng.step(t_max, 1)
-        if status != STATUS["BUDGET"]:
+        if status != STATUS["CHUNK"]:
             break
         if eng.collisions != c0:
             after = eng.particle_collisions

@@ -311,7 +311,7 @@ def test_an_unreachable_dask_scheduler_fails_at_once(capsys, tmp_path):
 
 def test_memory_is_estimated_before_building(monkeypatch):
     import sim.initial
-    from sim.core.state import hop_unit_side, n_cells_total, state_bytes
+    from sim.core.state import n_cells_total, state_bytes
     # the engine's part is exact: the formula matches the arrays an engine allocates
     small = sim.Scene(name="small", box=120.0, seeds=(1,))
     eng = sim.build_system(small, 1).engine
@@ -320,9 +320,10 @@ def test_memory_is_estimated_before_building(monkeypatch):
         pytest.approx(eng.state_bytes_per_particle * n_small, abs=64 * 20)
     assert sim.initial.memory_estimate(small) > eng.state_bytes_per_particle * n_small
     hop = sim.build_system(small.replace(effects={"hopping": {}}), 1).engine
-    assert hop._state.c.unit_static.size == 120 * 120      # the paper's schedule's grid
-    assert state_bytes(hop.n, n_cells_total(hop.nc, 2), 2, hopping=True,
-                       unit_side=hop_unit_side(120.0, False, "system")) == \
+    assert hop.effect_array("hopping", "unit_static").size == 120 * 120      # the paper's schedule's grid
+    ctx = {"hopping": {"n": hop.n, "dim": 2, "box": 120.0, "walls": False,
+                       "params": dict(hop.effects["hopping"])}}
+    assert state_bytes(hop.n, n_cells_total(hop.nc, 2), 2, removes=True, ctxs=ctx) == \
         pytest.approx(hop.state_bytes_per_particle * hop.n, abs=64 * 20)
     assert sim.initial.memory_estimate(small.replace(effects={"hopping": {}})) > \
         hop.state_bytes_per_particle * hop.n
@@ -428,8 +429,8 @@ def test_a_checkpoint_from_an_older_engine_layout_is_refused_in_one_line():
     e = sim.Engine(*gas)
     e.run_until(100.0)
     state = e.state_dict()
-    del state["state.c.unit_static"]
-    with pytest.raises(InputError, match="lacks the arrays c.unit_static: it was written "
+    del state["state.x.hopping.unit_static"]
+    with pytest.raises(InputError, match="lacks the arrays x.hopping.unit_static: it was written "
                                          "by an older engine layout"):
         sim.Engine(*gas).load_state_dict(state)
 

@@ -12,7 +12,8 @@ Conventions used by every public function
 Modules: :mod:`theory.bck` (F_d and its inverse), :mod:`theory.asymptotics`
 (Eqs. radius_largetime / radius_shorttime), :mod:`theory.series` (their sympy
 derivation), :mod:`theory.scales` (t0, R0, E), :mod:`theory.sticky` (exact 1D r = 0),
-:mod:`theory.scaling` (power laws in d), :mod:`theory.sedov` (the elastic blast as
+:mod:`theory.scaling` (power laws in d), :mod:`theory.rough` (the cooling of rough
+particles, T_rot / T_tr), :mod:`theory.sedov` (the elastic blast as
 hydrodynamics: Sedov with the hard-disk / hard-sphere equation of state; scalar
 arguments, ``InputError``), :mod:`theory.cli` (``shock theory ...``).
 """
@@ -31,6 +32,7 @@ from .bck import (
     bck_time,
     bck_time_scaled,
 )
+from .rough import rough_eta, rough_temperature_ratio
 from .scales import BCKScales, bck_energy, bck_scales, elastic_radius, unit_ball_volume
 from .scaling import (
     ambient_crossover_time,
@@ -56,6 +58,7 @@ from .sticky import (
 )
 
 __all__ = [
+    "rough_eta", "rough_temperature_ratio",
     "bck_time", "bck_log_time", "bck_time_scaled", "bck_radius", "bck_radius_from_log_tau",
     "bck_radius_large_time", "bck_radius_short_time", "short_time_coefficients",
     "large_time_term_exponents", "LARGE_TIME_MAX_ORDER", "PAPER_LARGE_TIME_ORDER",

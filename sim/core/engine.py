@@ -27,11 +27,10 @@ from shockbase.errors import InputError, ShockError
 
 from . import registry
 from .build import KernelConfig, load_kernels
-from .state import (COUNTER_OF, COUNTERS, FLAG_BITS, PUBLIC_COUNTERS, STATUS, StateView,
-                    allocate, cell_index, hop_unit_side, layout, n_cells_total, named_arrays,
-                    nbytes_per_particle)
+from .state import (CORE_FLAG_BITS, COUNTER_OF, STATUS, StateView, allocate, cell_index,
+                    counter_names, effect_arrays, flag_bits, layout, n_cells_total,
+                    named_arrays, nbytes_per_particle, public_counters)
 
-_C = {name: i for i, name in enumerate(COUNTERS)}
 MAX_CELLS = 50_000_000        # cells of the cell list the engine accepts (memory)
 
 
@@ -119,7 +118,8 @@ class Engine:
                  walls=False, cell_size=1.0, effects=None, rebase_interval=1024.0,
                  collapse_count=100_000, collapse_gap=1e-12, diagnostics=False):
         walls = checks.boolean(walls, "walls")
-        pos, vel, box = _validate_configuration(positions, velocities, box, walls)
+        box = checks.real(box, "box", lo=0.0, lo_open=True)
+        pos, vel = _as_arrays(positions, velocities)
         self.squeeze = np.asarray(positions).ndim == 1
         r = checks.real(restitution, "restitution", lo=0.0, hi=1.0)
         delta = checks.real(delta, "delta", lo=0.0)
@@ -134,18 +134,33 @@ class Engine:
             raise InputError(f"effects must be a mapping of effect name -> parameters, "
                              f"got {effects!r}")
         self.effects = registry.resolve(effects, level="engine", dim=dim, core=core)
+        # the effects' per-particle columns, (n, width) each in the caller's order
+        columns = {}
+        for name in self.effects:
+            for col in registry.EFFECTS[name].columns:
+                vals = np.asarray(col.fill({**dict(self.effects[name]),
+                                            **dict((effects or {})[name] or {})}, n, dim),
+                                  dtype=np.float64).reshape(n, col.width_for(dim))
+                columns[col.name] = vals
+        radii = columns["RADIUS"][:, 0] if "RADIUS" in columns else None
+        pos, vel = _validate_configuration(pos, vel, box, walls, radii)
         self.walls = walls
         self.config = KernelConfig.for_effects(dim, walls, self.effects,
                                                checks.boolean(diagnostics, "diagnostics"))
         self._k = load_kernels(self.config)
-        hopping = "hopping" in self.effects
-        # strictly more than one diameter so round-off never hides a neighbour
-        nc = int(box // (cell_size * (1.0 + 1e-9)))
-        need = 5 if hopping else 3
+        reach = max([registry.EFFECTS[e].cells_reach for e in self.effects] + [1])
+        # cells at least one largest diameter wide; strictly more, so round-off never
+        # hides a neighbour
+        widest = 1.0 if radii is None else max(1.0, 2.0 * float(radii.max()))
+        cell = max(cell_size, widest)
+        nc = int(box // (cell * (1.0 + 1e-9)))
+        need = 2 * reach + 1
         if nc < need and not walls:
             raise InputError(
-                f"box must hold at least {need} cells of side >= {cell_size} "
-                f"(box >= {need * cell_size * (1 + 1e-9):.6g}), got box={box}")
+                f"box must hold at least {need} cells of side >= {cell:g} "
+                f"(box >= {need * cell * (1 + 1e-9):.6g}), got box={box}"
+                + ("" if cell == cell_size else " (cells are as wide as the largest "
+                   "particle)"))
         nc = max(nc, 1)
         if n_cells_total(nc, dim) > MAX_CELLS:
             raise InputError(f"{nc}^{dim} cells is too many (at most {MAX_CELLS:.3g}); "
@@ -188,12 +203,16 @@ class Engine:
         self._rank[self._order] = np.arange(n)
         n_buckets = 1 << max(6, int(np.ceil(np.log2(max(n // 8, 1)))))
         self._dim = dim
-        self._lay = layout(dim)
+        self._lay = layout(dim, self.config.columns)
+        self._C = {name: i for i, name in enumerate(counter_names())}
+        ctxs = {e: {"n": n, "dim": dim, "box": box, "walls": walls,
+                    "params": dict(self.effects[e])} for e in self.effects}
         self._state = allocate(pos[self._order], vel[self._order], n_cells_total(nc, dim),
                                (edges, offs, layer, offsets5), prm, iprm, n_buckets,
-                               hopping, budget="momentum_budget" in self.effects,
-                               unit_side=hop_unit_side(
-                                   box, walls, self.effects.get("hopping", {}).get("scope")))
+                               removes=any(registry.EFFECTS[e].removes for e in self.effects),
+                               x_arrays=effect_arrays(ctxs), columns=self.config.columns)
+        for name, vals in columns.items():
+            self._set_column(name, vals[self._order])
         self._apply_per_particle(effects or {}, n)
         self.collapsed = False
         self.time = 0.0
@@ -204,14 +223,57 @@ class Engine:
         non-zero entries set the parameter's particle flag."""
         for name in self.effects:
             for p in registry.EFFECTS[name].params:
-                if p.kind != "per_particle" or p.level == "scene":
+                if p.kind != "per_particle" or p.level == "scene" or p.flag_bit is None:
                     continue
                 a = np.asarray(effects[name][p.name])
                 if a.shape != (n,):
                     raise InputError(f"effects.{name}.{p.name} must have shape ({n},), got "
                                      f"{a.shape}")
                 self._state.p.I[a[self._order] != 0, self._lay["I_FC"]] |= \
-                    FLAG_BITS[p.flag_bit]
+                    flag_bits()[p.flag_bit]
+
+    def _column_at(self, name):
+        """(array, first column) of an effect's column block (F or E rows)."""
+        f, e = self._lay.get(f"F_{name}", -1), self._lay.get(f"E_{name}", -1)
+        if f is not None and f >= 0:
+            return self._state.p.F, f
+        if e is not None and e >= 0:
+            return self._state.p.E, e
+        raise InputError(f"this engine has no column {name!r} (its effect is not named); "
+                         f"columns: {', '.join(c for c, _, _ in self.config.columns) or 'none'}")
+
+    def _set_column(self, name, internal):
+        arr, c = self._column_at(name)
+        arr[:, c:c + internal.shape[1]] = internal
+
+    def column(self, name: str) -> np.ndarray:
+        """An effect's per-particle column now, (N, width) in the caller's order (a
+        copy): "RADIUS" (diameters) and "INV_MASS" (1 / mass) of the sizes effect,
+        "OMEGA" (angular velocity, radians per engine time unit) of spin."""
+        width = {c: w for c, w, _ in self.config.columns}
+        arr, c = self._column_at(name)
+        return self._caller(arr[:, c:c + width[name]].copy())
+
+    def has_column(self, name: str) -> bool:
+        return any(c == name for c, _, _ in self.config.columns)
+
+    @property
+    def diameters(self) -> np.ndarray:
+        """(N,) diameters (1 without the sizes effect), caller's order."""
+        if self.has_column("RADIUS"):
+            return 2.0 * self.column("RADIUS")[:, 0]
+        return np.ones(self.n)
+
+    @property
+    def masses(self) -> np.ndarray:
+        """(N,) masses (unit: a particle of diameter 1; 1 without sizes), caller's
+        order."""
+        if self.has_column("INV_MASS"):
+            return 1.0 / self.column("INV_MASS")[:, 0]
+        return np.ones(self.n)
+
+    def has_readout(self, name: str) -> bool:
+        return any(name in registry.EFFECTS[e].readout for e in self.effects)
 
     # ---- running -------------------------------------------------------------------
     def step(self, t_stop: float, max_events: int) -> int:
@@ -232,7 +294,7 @@ class Engine:
             r, delta = s.prm[self._k.P_R], s.prm[self._k.P_DELTA]
             raise InelasticCollapseError(
                 f"inelastic collapse at t = {self.time:.17g}: particle "
-                f"{self._order[s.cnt[_C['collapse_particle']]]} took part in more than "
+                f"{self._order[s.cnt[self._C['collapse_particle']]]} took part in more than "
                 f"{s.iprm[self._k.Q_COLLAPSE_COUNT]} consecutive collisions that closed no "
                 f"gap (r = {r:g}, delta = {delta:g}); event-driven dynamics cannot go past "
                 f"this point. {self._collapse_cause(r, delta)}.")
@@ -300,7 +362,7 @@ class Engine:
         wall0 = time.perf_counter()
         while True:
             status = self.step(t_stop, chunk_events)
-            if status != STATUS["BUDGET"]:
+            if status != STATUS["CHUNK"]:
                 return status
             record.append((self.last_event_time, self.counter("events")))
             self._check_cost(record, t_stop, events0, event_limit,
@@ -375,13 +437,14 @@ class Engine:
         return v[:, 0] if self.squeeze else v
 
     def counter(self, name: str) -> int:
-        """A kernel counter: one of sim.core.state.PUBLIC_COUNTERS ('collisions',
+        """A kernel counter: one of sim.core.state.public_counters() ('collisions',
         'events', 'delta_rule', 'invalid', 'crossings', 'walls', 'moving', 'removed',
-        'rebases', 'hop_tests')."""
-        if name not in PUBLIC_COUNTERS:
+        'rebases', and the effects' own, e.g. hopping's 'hop_tests')."""
+        known = public_counters()
+        if name not in known:
             raise InputError(f"unknown counter {name!r}; choose from "
-                             f"{', '.join(sorted(PUBLIC_COUNTERS))}")
-        return int(self._state.cnt[_C[COUNTER_OF[name]]])
+                             f"{', '.join(sorted(known))}")
+        return int(self._state.cnt[self._C[COUNTER_OF.get(name, name)]])
 
     @property
     def last_event_time(self) -> float:
@@ -398,53 +461,46 @@ class Engine:
         """Indices (the caller's) of particles that have moved, in the order they
         started moving."""
         s = self._state
-        return self._order[s.l.moving[: s.cnt[_C["moving"]]]]
+        return self._order[s.l.moving[: s.cnt[self._C["moving"]]]]
 
     @property
     def removed_ids(self) -> np.ndarray:
         s = self._state
-        return self._order[s.l.removed[: s.cnt[_C["removed"]]]]
+        return self._order[s.l.removed[: s.cnt[self._C["removed"]]]]
 
     @property
     def particle_collisions(self) -> np.ndarray:
         """Collisions (and wall reflections, removals) of each particle."""
         return self._caller(self._state.p.I[:, self._lay["I_NCOLL"]].astype(np.int64))
 
-    def momentum_budget(self, t: float | None = None) -> dict:
-        """The radial-momentum budget at absolute time t (default now), in mass *
-        velocity (engine unit): P (sum over live moving particles of v.r_hat), P0 (at
-        t = 0), flight_core/flight_shell (completed free flights), flight_open (the
-        flights under way, from their start to t), collision_core/collision_shell,
-        removed, r_front (diameters) and r_split, and the most negative single flight and
-        collision terms seen (>= 0 up to round-off: P_r can only grow).
-        P - P0 = flight_core + flight_shell + flight_open + collisions + removed; every
-        term but flight_open only grows."""
-        if "momentum_budget" not in self.effects:
-            raise InputError("this engine was built without the momentum budget "
-                             "(effects={'momentum_budget': {'centre': ...}})")
-        from .state import BUDGET, FLAG_BITS
+    def readout(self, name: str, *args):
+        """An effect's read-back of the state by its name (e.g. ``readout(
+        "momentum_budget", t)``, the radial-momentum budget at absolute time t): the
+        function its registry entry declares, called with this engine."""
+        for eff in self.effects:
+            fn = registry.EFFECTS[eff].readout.get(name)
+            if fn is not None:
+                return fn(self, *args)
+        owners = [e.name for e in registry.EFFECTS.values() if name in e.readout]
+        if owners:
+            raise InputError(f"this engine was built without effect {owners[0]!r}, whose "
+                             f"readout {name!r} was asked for")
+        raise InputError(f"unknown readout {name!r}; known: " + ", ".join(sorted(
+            r for e in registry.EFFECTS.values() for r in e.readout)))
+
+    def effect_array(self, effect: str, name: str) -> np.ndarray:
+        """An effect's own kernel array (StateArray `name` of `effect`), in the engine's
+        internal particle order where it is per particle; for the effect's readout."""
+        for (eff, arr), a in zip(registry.state_arrays(), self._state.x):
+            if eff == effect and arr.name == name:
+                return a
+        raise KeyError(f"{effect}.{name}")
+
+    def live_moving_internal(self) -> np.ndarray:
+        """Internal indices of the moving particles still in the system."""
         s = self._state
-        b = {k: float(s.bud[i]) for i, k in enumerate(BUDGET)}
-        t = self.time if t is None else float(t)
-        d = self.dim
-        F = s.p.F
-        ids = s.l.moving[: s.cnt[_C["moving"]]]
-        ids = ids[(self._flags_internal()[ids] & FLAG_BITS["REMOVED"]) == 0]
-        tl = t - s.clock[1]
-        x = F[ids, :d] + F[ids, d:2 * d] * (tl - F[ids, self._lay["T_COL"]])[:, None]
-        c = np.array([s.prm[self._k.P_MOMENTUM_BUDGET_C0 + k] for k in range(d)])
-        x = x - c
-        x -= self.box * np.round(x / self.box)
-        r = np.sqrt(np.sum(x * x, axis=1))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            u = np.where(r > 0, np.sum(F[ids, d:2 * d] * x, axis=1) / r, 0.0)
-        split = s.prm[self._k.P_MOMENTUM_BUDGET_SHELL] * b["FRONT"]
-        return {"P": float(np.sum(u)), "P0": b["P0"],
-                "flight_core": b["FLIGHT_CORE"], "flight_shell": b["FLIGHT_SHELL"],
-                "flight_open": float(np.sum(u - s.l.u0[ids])),
-                "collision_core": b["COLL_CORE"], "collision_shell": b["COLL_SHELL"],
-                "removed": b["REMOVED"], "r_front": b["FRONT"], "r_split": float(split),
-                "min_flight_term": b["MIN_FLIGHT"], "min_collision_term": b["MIN_COLL"]}
+        ids = s.l.moving[: s.cnt[self._C["moving"]]]
+        return ids[(self._flags_internal()[ids] & CORE_FLAG_BITS["REMOVED"]) == 0]
 
     @property
     def state_bytes_per_particle(self) -> float:
@@ -488,10 +544,7 @@ class Engine:
         self.time = float(d["engine_time"])
 
 
-def _validate_configuration(positions, velocities, box, walls):
-    box = checks.real(box, "box", lo=0.0, lo_open=True)
-    if not walls and box <= 3.0:
-        raise InputError(f"a periodic box must be longer than 3 diameters, got box={box}")
+def _as_arrays(positions, velocities):
     try:
         pos = np.array(positions, dtype=np.float64)
         vel = np.array(velocities, dtype=np.float64)
@@ -510,6 +563,14 @@ def _validate_configuration(positions, velocities, box, walls):
                          f" got {np.shape(velocities)}")
     if pos.shape[0] < 1:
         raise InputError("need at least one particle")
+    return pos, vel
+
+
+def _validate_configuration(pos, vel, box, walls, radii=None):
+    """Positions (wrapped into a periodic box) and velocities, checked; `radii` (N,) or
+    None for unit diameters."""
+    if not walls and box <= 3.0:
+        raise InputError(f"a periodic box must be longer than 3 diameters, got box={box}")
     if not np.all(np.isfinite(pos)):
         raise InputError("positions contain NaN or inf")
     if not np.all(np.isfinite(vel)):
@@ -518,20 +579,54 @@ def _validate_configuration(positions, velocities, box, walls):
         raise InputError(f"speeds must be at most {MAX_SPEED:.0e} (squares of relative "
                          f"velocities enter the collision times and would overflow), got "
                          f"{np.abs(vel).max():.3g}; rescale the time unit")
+    a = 0.5 if radii is None else radii[:, None]
     if walls:
-        if box <= 1.0:
-            raise InputError(f"with walls the box must be longer than 1 diameter (centres "
-                             f"move in [0.5, box - 0.5]), got box={box}")
-        if np.any(pos < 0.5) or np.any(pos > box - 0.5):
-            raise InputError("with walls, centres must lie in [0.5, box - 0.5]")
+        widest = 2.0 * float(np.max(a))
+        if box <= widest:
+            raise InputError(f"with walls the box must be longer than {widest:g} "
+                             f"diameter{'s' if widest != 1 else ''} (the largest particle; "
+                             f"centres move in [a, box - a], a the radius), got box={box}")
+        if np.any(pos < a) or np.any(pos > box - a):
+            raise InputError("with walls, centres must lie in [a, box - a] (a the radius: "
+                             "0.5 for unit diameters)")
     else:
         pos = pos - box * np.floor(pos / box)
         pos[pos >= box] -= box
-    i, j, dist = closest_pair(pos, box, periodic=not walls)
-    if dist < 1.0 - 1e-9:
-        raise InputError(f"particles {i} and {j} overlap: centre distance {dist:.6g} < 1 "
-                         "(the diameter)")
-    return np.ascontiguousarray(pos), np.ascontiguousarray(vel), box
+    if radii is None:
+        i, j, dist = closest_pair(pos, box, periodic=not walls)
+        if dist < 1.0 - 1e-9:
+            raise InputError(f"particles {i} and {j} overlap: centre distance {dist:.6g} "
+                             "< 1 (the diameter)")
+    else:
+        i, j, dist, contact = closest_sized_pair(pos, box, radii, periodic=not walls)
+        if dist < contact * (1.0 - 1e-9):
+            raise InputError(f"particles {i} and {j} overlap: centre distance {dist:.6g} "
+                             f"< {contact:.6g} (the sum of their radii)")
+    return np.ascontiguousarray(pos), np.ascontiguousarray(vel)
+
+
+def closest_sized_pair(pos, box, radii, periodic=True):
+    """(i, j, distance, contact distance) of the pair with the smallest ratio of centre
+    distance to contact distance r_i + r_j (the deepest overlap if any)."""
+    from scipy.spatial import cKDTree
+
+    n = pos.shape[0]
+    if n < 2:
+        return -1, -1, np.inf, 1.0
+    p = np.mod(pos, box) if periodic else pos
+    if periodic:
+        p[p >= box] = 0.0
+    tree = cKDTree(p, boxsize=box if periodic else None)
+    pairs = tree.query_pairs(2.0 * float(radii.max()), output_type="ndarray")
+    if len(pairs) == 0:
+        return -1, -1, np.inf, 1.0
+    d = p[pairs[:, 0]] - p[pairs[:, 1]]
+    if periodic:
+        d -= box * np.round(d / box)
+    dist = np.sqrt(np.sum(d * d, axis=1))
+    contact = radii[pairs[:, 0]] + radii[pairs[:, 1]]
+    k = int(np.argmin(dist / contact))
+    return int(pairs[k, 0]), int(pairs[k, 1]), float(dist[k]), float(contact[k])
 
 
 def closest_pair(pos, box, periodic=True):

@@ -13,6 +13,15 @@ The entry says everything the rest of the code needs to know:
   function of the validated parameters and the core parameters);
 * numerical constants its kernel branch uses (``constants``: written into the generated
   kernel module, so the Python side and the kernel read one definition);
+* the state it owns beyond the particle rows (``arrays``: :class:`StateArray`, in the
+  kernel as ``S.x[X_<EFFECT>_<NAME>]``, empty unless the effect is named), its counters
+  (``counters``), particle flag bits (``flag_bits``), how far its kernel code looks
+  around a particle in cells (``cells_reach``), whether it removes particles
+  (``removes``) and its read-back of the state (``readout``, e.g. the momentum
+  budget's), so that the engine core names no effect;
+* the per-particle columns it adds to the kernel's particle rows (``columns``:
+  :class:`Column`; present only when the effect is named, so a scene without it has the
+  same rows, and the same machine code, as before the effect existed);
 * cross-checks against the core parameters (``check``) and, for scene-level effects,
   how it changes the initial state (``prepare``; used by :mod:`sim.initial`).
 
@@ -32,8 +41,9 @@ from shockbase import checks
 from shockbase.errors import InputError
 from shockbase.frozen import FrozenMap
 
-__all__ = ["Param", "Effect", "register", "EFFECTS", "resolve", "kernel_flags",
-           "flag_codes", "slot_layout", "CORE_FLOAT_SLOTS", "CORE_INT_SLOTS"]
+__all__ = ["Param", "Column", "StateArray", "Effect", "register", "EFFECTS", "resolve", "kernel_flags",
+           "flag_codes", "slot_layout", "active_columns", "CORE_FLOAT_SLOTS",
+           "CORE_INT_SLOTS"]
 
 
 @dataclass(frozen=True)
@@ -42,7 +52,8 @@ class Param:
 
     kind: "real", "int", "choice" (one of `choices`), "points" (a list of points given as
     fractions of the box), "vector" (a list of finite reals) or "per_particle" (an (N,)
-    array, engine level only).
+    or (N, k) array, engine level only; required unless its default is "optional", in
+    which case the effect's column fill decides what a missing array means).
     level: "both" (scene and engine), "scene" (only in a scene; e.g. the temperature
     from which a scene builds particle types) or "engine" (only at the engine).
     """
@@ -61,6 +72,9 @@ class Param:
     flag_bit: str | None = None     # per_particle: the particle flag set where it is != 0
 
     def check(self, value, where: str):
+        if isinstance(self.default, str) and value == self.default and \
+                self.kind in ("real", "int"):
+            return value                 # a named default ("auto"), resolved by the effect
         if self.kind == "real":
             return checks.real(value, self.name, lo=self.lo, hi=self.hi,
                                lo_open=self.lo_open, hi_open=self.hi_open, where=where)
@@ -85,6 +99,50 @@ class Param:
 
 
 @dataclass(frozen=True)
+class Column:
+    """A per-particle quantity an effect keeps in the kernel's particle rows.
+
+    name: the kernel reads it through the generated constants ``F_<NAME>`` (its first
+    column in the hot rows ``F``, -1 if it is not there) and ``E_<NAME>`` (in the cold
+    rows ``E``); ``width`` columns follow (an int, or a function of the dimension, e.g.
+    the angular velocity: 1 in 2D, 3 in 3D). ``hot``: read for every neighbour in the
+    pair scan, so it goes into the 64-byte row next to the position if there is room.
+    ``fill(params, n, dim)``: its initial (n, width) values in the caller's order from
+    the effect's engine-level parameters (per-particle arrays included). Read back in
+    the caller's order by ``Engine.column(name)`` / ``StateView.column(name)``, and
+    saved in checkpoints with the rows.
+    """
+
+    name: str
+    doc: str
+    fill: Callable[[dict, int, int], Any]
+    width: Any = 1
+    hot: bool = False
+
+    def width_for(self, dim: int) -> int:
+        return int(self.width(dim) if callable(self.width) else self.width)
+
+
+@dataclass(frozen=True)
+class StateArray:
+    """An array of kernel state an effect owns (not a per-particle row column): in the
+    kernel ``S.x[X_<EFFECT>_<NAME>]``. ``shape(ctx)``: its shape when the effect is
+    named, from ctx = {"n", "dim", "box", "walls", "params"} (the effect's resolved
+    engine-level parameters); otherwise it is empty (its first axis 0). ``fill``: its
+    value at allocation. Checkpoints save it as ``x.<effect>.<name>``."""
+
+    name: str
+    doc: str
+    shape: Callable[[dict], tuple]
+    dtype: str = "float64"
+    fill: float = 0
+
+    def empty_shape(self, ctx) -> tuple:
+        shape = tuple(self.shape(ctx))
+        return (0,) + shape[1:]
+
+
+@dataclass(frozen=True)
 class Effect:
     """One optional effect (see the module docstring)."""
 
@@ -101,6 +159,20 @@ class Effect:
     check: Callable[[dict, dict], None] | None = None
     prepare: Callable | None = None     # scene level: (scene, initial, rng) -> initial
     constants: dict = field(default_factory=dict)     # extra kernel constants (numbers)
+    columns: tuple = ()                 # Column entries: per-particle state it owns
+    conflicts: tuple = ()               # effects it cannot be combined with (yet)
+    arrays: tuple = ()                  # StateArray entries: state it owns
+    counters: tuple = ()                # (name, doc): kernel counters it adds (public)
+    flag_bits: tuple = ()               # names of the particle flag bits it adds
+    cells_reach: int = 1                # its kernel code reads cells this far around
+    removes: bool = False               # it takes particles out of the system
+    readout: dict = field(default_factory=dict)   # name -> fn(engine, *args)
+    # scene level, an effect that sets the particles' sizes: count_for_phi(params, dim,
+    # box, phi) -> the number of background particles that give packing fraction phi;
+    # draw_diameters(params, dim, n, rng) -> their (n,) diameters (sim.initial packs
+    # them, largest first)
+    count_for_phi: Callable | None = None
+    draw_diameters: Callable | None = None
 
     def param(self, name) -> Param:
         for p in self.params:
@@ -170,7 +242,7 @@ def resolve(effects, *, level: str, dim: int, core: dict, where: str = "effects.
         vals = {}
         for pname, p in allowed.items():
             if p.kind == "per_particle":
-                if pname not in params:
+                if pname not in params and p.default != "optional":
                     raise InputError(f"{here}{pname} is required at the engine level "
                                      f"({p.doc})")
                 continue                 # arrays are checked and applied by the engine
@@ -184,6 +256,11 @@ def resolve(effects, *, level: str, dim: int, core: dict, where: str = "effects.
             eff.check(vals, core)
         out[name] = vals
     ordered = {k: out[k] for k in EFFECTS if k in out}
+    for name in ordered:
+        for other in EFFECTS[name].conflicts:
+            if other in ordered:
+                raise InputError(f"effects {name!r} and {other!r} cannot be combined yet "
+                                 "(docs/effects.md, limitations)")
     kernel_flags(ordered)                          # raises on a conflict
     return FrozenMap({k: FrozenMap(v) for k, v in ordered.items()})
 
@@ -223,6 +300,40 @@ def flag_codes() -> dict:
                 if v not in codes.setdefault(flag, []):
                     codes[flag].append(v)
     return codes
+
+
+def active_columns(effect_names, dim: int) -> tuple:
+    """(name, width, hot) of every column the named effects own, in registration order
+    (the kernel's particle rows get exactly these beside the core's)."""
+    out = []
+    for eff in EFFECTS.values():
+        if eff.name in effect_names:
+            out += [(c.name, c.width_for(dim), c.hot) for c in eff.columns]
+    return tuple(out)
+
+
+def state_arrays() -> tuple:
+    """(effect name, StateArray) of every registered effect, in the order of the
+    kernel's tuple ``S.x`` (registration order)."""
+    return tuple((eff.name, a) for eff in EFFECTS.values() for a in eff.arrays)
+
+
+def effect_counters() -> tuple:
+    """(name, doc) of every registered effect's counters, in registration order (they
+    follow the core's in the kernel's counter array)."""
+    return tuple(c for eff in EFFECTS.values() for c in eff.counters)
+
+
+def effect_flag_bits() -> tuple:
+    """Names of every registered effect's particle flag bits, in registration order
+    (their bits follow the core's)."""
+    return tuple(b for eff in EFFECTS.values() for b in eff.flag_bits)
+
+
+def all_column_names() -> tuple:
+    """Names of every registered effect's columns (their constants exist in every
+    kernel, -1 where the column is absent, so a branch under an off flag compiles)."""
+    return tuple(c.name for eff in EFFECTS.values() for c in eff.columns)
 
 
 def slot_layout() -> tuple[tuple[str, ...], tuple[str, ...]]:

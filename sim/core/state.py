@@ -15,36 +15,31 @@ input and output, so a caller's order changes neither the speed nor the trajecto
 
 Groups (N particles, DIM dimensions):
 
-* ``p`` Particles: ``F`` (N, 8) float64 hot rows: centre at the particle's own time,
-  velocity, that time, the next particle of the same cell (an integer stored as a
-  float; -1 ends the list), then as many of the collision candidate time, the next
-  crossing time and the collapse guard's last collision time as fit (the rest in ``E``,
-  empty in 1D and 2D); ``I`` (N, 12) int32: collisions of the particle (and wall hits,
-  removals, which invalidate candidates naming it), the candidate's partner and the
-  partner's count when predicted, the flat cell index, the queue slot and bucket-list
-  links, the collapse guard's count, flags + next crossing's direction, the cell
-  coordinates.
+* ``p`` Particles: ``F`` (N, 8 or 16) float64 hot rows: centre at the particle's own
+  time, velocity, that time, the next particle of the same cell (an integer stored as a
+  float; -1 ends the list), the effects' hot columns (e.g. the radius), then as many of
+  the collision candidate time, the next crossing time, the collapse guard's last
+  collision time and the effects' other columns as fit (the rest in ``E``);
+  ``I`` (N, 12) int32: collisions of the particle (and wall hits, removals, which
+  invalidate candidates naming it), the candidate's partner and the partner's count when
+  predicted, the flat cell index, the queue slot and bucket-list links, the collapse
+  guard's count, flags + next crossing's direction, the cell coordinates.
 * ``c`` Cells: ``head`` int32 first particle of each cell (singly linked lists through
-  the ``F`` rows); ``unit_static``, ``unit_moving`` int32 and
-  ``unit_vsum`` (side^DIM, DIM) float64 (the paper's hopping schedule only, on a box of
-  whole unit squares, else empty): the hopping test's grid of unit squares, the number
-  of particles at rest in each (kept up to date) and, during a test only, the number of
-  moving particles and the sum of their velocities (zero between tests).
+  the ``F`` rows).
 * ``g`` Geometry (constant): cell ``edges``, neighbour ``offsets`` (3^DIM, DIM), the
   ``layer`` offsets that become adjacent after a crossing, the 5^DIM ``offsets5``.
 * ``q`` Queue (the event calendar, Paul 1993 / Smallenburg 2022): ``heap``/``key`` a
   4-ary min-heap of the events of the current bucket; ``bhead`` the heads of the
   bucket lists (the last one the overflow); ``cal`` = [bucket width, its inverse].
 * ``l`` Lists: ``moving`` ids in the order they started moving, ``removed`` ids and
-  their absolute ``removed_time`` (hopping only), ``u0`` each particle's radial speed
-  v.r_hat at the start of its current free flight (momentum budget only), ``rank``
-  (hopping only) each particle's place in ``moving``, -1 if it is not moving or was
-  removed.
+  their absolute ``removed_time`` (room for every particle only when an effect removes
+  particles).
+* ``x`` the effects' own arrays (:class:`sim.core.registry.StateArray`, in the kernel
+  ``S.x[X_<EFFECT>_<NAME>]``; empty unless the effect is named).
 * ``prm`` float parameters, ``iprm`` int parameters (slots laid out by
   :mod:`sim.core.registry`: the core's and every effect's), ``clock`` = [internal time,
-  offset] (absolute time = offset + internal), ``cnt`` counters (:data:`COUNTERS`),
-  ``bud`` the momentum budget's accumulators (:data:`BUDGET`; empty unless compiled
-  in), ``work``/``iwork`` scratch.
+  offset] (absolute time = offset + internal), ``cnt`` counters (:func:`counter_names`),
+  ``work``/``iwork`` scratch.
 """
 from __future__ import annotations
 
@@ -52,32 +47,28 @@ from collections import namedtuple
 
 import numpy as np
 
+from . import registry
+
 Particles = namedtuple("Particles", ["F", "E", "I"])
-Cells = namedtuple("Cells", ["head", "unit_static", "unit_moving", "unit_vsum"])
+Cells = namedtuple("Cells", ["head"])
 Geometry = namedtuple("Geometry", ["edges", "offsets", "layer", "offsets5"])
 Queue = namedtuple("Queue", ["heap", "key", "bhead", "cal"])
-Lists = namedtuple("Lists", ["moving", "removed", "removed_time", "u0", "rank"])
+Lists = namedtuple("Lists", ["moving", "removed", "removed_time"])
 State = namedtuple("State", ["p", "c", "g", "q", "l", "prm", "iprm", "clock", "cnt",
-                             "bud", "work", "iwork"])
-
-# The radial-momentum budget's accumulators (generated constants B_<NAME>), compiled in
-# with the momentum_budget feature: terms of P_r = sum over moving particles of v.r_hat
-# (r_hat from the budget's centre, minimum image); each sum carries its Kahan
-# compensation (_C). FRONT = the largest radius of any collision so far.
-BUDGET = ("P0", "FLIGHT_CORE", "FLIGHT_CORE_C", "FLIGHT_SHELL", "FLIGHT_SHELL_C",
-          "COLL_CORE", "COLL_CORE_C", "COLL_SHELL", "COLL_SHELL_C", "REMOVED",
-          "REMOVED_C", "FRONT", "MIN_FLIGHT", "MIN_COLL")
+                             "x", "work", "iwork"])
 
 GROUPS = ("p", "c", "g", "q", "l")
 
-# Counters, in the order of the kernel's counter array (generated constants C_<NAME>).
-# "status" holds the code of the last run; "collapse_particle" the particle that
-# triggered the collapse guard; cal_* the calendar's bookkeeping.
+# The core's counters, in the order of the kernel's counter array (generated constants
+# C_<NAME>); the effects' counters follow them (counter_names). "status" holds the code
+# of the last run; "collapse_particle" the particle that triggered the collapse guard;
+# cal_* the calendar's bookkeeping.
 COUNTERS = ("heap_size", "moving", "collisions", "events", "delta_rule", "invalid",
             "crossings", "walls", "status", "removed", "collapse_particle", "rebases",
-            "hop_tests", "queued", "cal_cur", "cal_popped", "cal_advanced", "cal_rebuilds",
+            "queued", "cal_cur", "cal_popped", "cal_advanced", "cal_rebuilds",
             "pair_checks")
-# Public counter names (Engine.counter) and what they count.
+# Public counter names (Engine.counter) and what they count; the effects' are added by
+# public_counters().
 PUBLIC_COUNTERS = {
     "collisions": "pair collisions",
     "events": "events processed (collisions, cell crossings, wall hits, stale candidates)",
@@ -86,44 +77,71 @@ PUBLIC_COUNTERS = {
     "crossings": "cell crossings",
     "walls": "wall reflections",
     "moving": "particles that have moved (removed ones included)",
-    "removed": "particles removed by hopping",
+    "removed": "particles taken out of the system by an effect (hopping)",
     "rebases": "clock re-basings",
-    "hop_tests": "hopping tests",
     "scheduled": "particles with a scheduled event (in the event queue)",
     "calendar_rebuilds": "rebuilds of the event calendar (new bucket width)",
     "pair_checks": "pair-time computations (counted only with diagnostics=True)",
 }
-COUNTER_OF = {**{k: k for k in PUBLIC_COUNTERS}, "scheduled": "queued",
-              "calendar_rebuilds": "cal_rebuilds"}
-# Particle flag bits (generated constants FL_<NAME>).
-FLAG_BITS = {"MOVING": 1, "REMOVED": 2, "TYPE_I": 4}
+COUNTER_OF = {"scheduled": "queued", "calendar_rebuilds": "cal_rebuilds"}
+# The core's particle flag bits (generated constants FL_<NAME>); the effects' follow.
+CORE_FLAG_BITS = {"MOVING": 1, "REMOVED": 2}
 CLOCK_T, CLOCK_OFFSET = 0, 1
 
-# Kernel status codes (generated constants ST_<NAME>).
-STATUS = {"RUNNING": 0, "REACHED": 1, "BUDGET": 2, "IDLE": 3, "COLLAPSE": 4}
+# Kernel status codes (generated constants ST_<NAME>); CHUNK: max_events were processed.
+STATUS = {"RUNNING": 0, "REACHED": 1, "CHUNK": 2, "IDLE": 3, "COLLAPSE": 4}
 
 
-def layout(dim: int) -> dict:
+def counter_names() -> tuple:
+    """Every counter of the kernel's counter array: the core's, then the effects'."""
+    return COUNTERS + tuple(name for name, _ in registry.effect_counters())
+
+
+def public_counters() -> dict:
+    """Public counter name -> what it counts (Engine.counter), the effects' included."""
+    return {**PUBLIC_COUNTERS, **dict(registry.effect_counters())}
+
+
+def flag_bits() -> dict:
+    """Particle flag name -> bit: the core's, then each effect's."""
+    out = dict(CORE_FLAG_BITS)
+    for name in registry.effect_flag_bits():
+        out[name] = 1 << len(out)
+    return out
+
+
+def layout(dim: int, columns=()) -> dict:
     """Where each per-particle quantity lives (generated kernel constants).
 
     F (N, 8) float64, one cache line per particle: position, velocity, own time and the
-    next particle of its cell - what a neighbour's scan reads - then as many of the
-    collision candidate time, the next crossing time and the collapse guard's last
-    collision time as fit; the rest go to E. I (N, 12) int32: the particle's collisions
-    (and wall hits, removals, which invalidate candidates naming it), the candidate's
-    partner and the partner's count when predicted, the cell, the queue slot and bucket
-    links, the collapse guard's count, flags + crossing code, the cell coordinates.
-    Cells are numbered in tiles of TILE^dim (a 3^dim neighbourhood touches few lines).
+    next particle of its cell - what a neighbour's scan reads - then the effects' hot
+    columns, then as many of the collision candidate time, the next crossing time and
+    the collapse guard's last collision time as fit, then the effects' other columns;
+    the rest go to E. When the hot columns do not fit beside the core's (3D with sizes)
+    F is two lines wide (16). `columns`: (name, width, hot) of the named effects'
+    columns (:func:`sim.core.registry.active_columns`); each one's block sits whole in F
+    or in E (constants F_<NAME> / E_<NAME>, -1 / 0 when absent).
+
+    I (N, 12) int32: the particle's collisions (and wall hits, removals, which
+    invalidate candidates naming it), the candidate's partner and the partner's count
+    when predicted, the cell, the queue slot and bucket links, the collapse guard's
+    count, flags + crossing code, the cell coordinates. Cells are numbered in tiles of
+    TILE^dim (a 3^dim neighbourhood touches few lines).
     """
-    extra = ["COLL", "CROSS", "LAST"]
-    free = 8 - (2 * dim + 2)
-    out = {"F_WIDTH": 8, "T_COL": 2 * dim, "NEXT_COL": 2 * dim + 1}
-    for k, name in enumerate(extra):
-        if k < free:
-            out[f"F_{name}"], out[f"E_{name}"] = 2 * dim + 2 + k, -1
+    base = 2 * dim + 2
+    hot = [(n, w) for n, w, h in columns if h]
+    cold = [(n, w) for n, w, h in columns if not h]
+    width = 8 if base + sum(w for _, w in hot) <= 8 else 16
+    out = {"F_WIDTH": width, "T_COL": 2 * dim, "NEXT_COL": 2 * dim + 1}
+    f_next, e_next = base, 0
+    for name, w in hot + [("COLL", 1), ("CROSS", 1), ("LAST", 1)] + cold:
+        if f_next + w <= width:
+            out[f"F_{name}"], out[f"E_{name}"] = f_next, -1
+            f_next += w
         else:
-            out[f"F_{name}"], out[f"E_{name}"] = -1, k - free
-    out["E_WIDTH"] = max(0, len(extra) - free)
+            out[f"F_{name}"], out[f"E_{name}"] = -1, e_next
+            e_next += w
+    out["E_WIDTH"] = e_next
     ints = ["NCOLL", "PARTNER", "PCOUNT", "CELL", "SLOT", "BNEXT", "BPREV", "RAPID", "FC"]
     out.update({f"I_{name}": k for k, name in enumerate(ints)})
     out["I_CX"] = len(ints)                   # cell coordinates I_CX .. I_CX + dim - 1
@@ -161,70 +179,74 @@ def _aligned(shape, dtype, fill=0):
     return buf[off: off + n].reshape(shape)
 
 
-def hop_unit_side(box: float, walls: bool, scope: str | None) -> int:
-    """Unit squares per side of the hopping test's grid, 0 for none. The paper's
-    schedule (scope "system") tests every moving particle at once, which the grid makes
-    O(1) a particle; it needs the periodic box to be whole unit squares (the squares are
-    those of floor(x)). Otherwise (the per-particle schedule, or a box of fractional
-    length) the test scans each particle's cells."""
-    if scope != "system":
-        return 0
-    if walls:
-        return int(np.ceil(box))
-    return int(box) if float(box).is_integer() else 0
+def effect_arrays(ctxs: dict) -> list:
+    """The arrays of the kernel's tuple S.x, allocated: each registered effect's
+    StateArrays at their shape when the effect is named (`ctxs`: effect name -> the
+    ctx of StateArray.shape), empty otherwise."""
+    out = []
+    for name, arr in registry.state_arrays():
+        ctx = ctxs.get(name)
+        shape = arr.shape(ctx) if ctx is not None else arr.empty_shape(_EMPTY_CTX)
+        out.append(np.full(shape, arr.fill, dtype=arr.dtype))
+    return out
 
 
-def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, hopping,
-             budget=False, unit_side=0) -> State:
-    """A fresh state for positions `pos` and velocities `vel` (copied in)."""
+_EMPTY_CTX = {"n": 0, "dim": 1, "box": 1.0, "walls": False, "params": {}}
+
+
+def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, removes=False,
+             x_arrays=(), columns=()) -> State:
+    """A fresh state for positions `pos` and velocities `vel` (copied in); `removes`:
+    an effect may take particles out (the removed lists get room for every particle);
+    `x_arrays` from :func:`effect_arrays`; `columns` as in :func:`layout`."""
     n, dim = pos.shape
-    n_unit = unit_side ** dim if unit_side else 0
-    lay = layout(dim)
+    lay = layout(dim, columns)
     F = _aligned((n, lay["F_WIDTH"]), np.float64)
     F[:, :dim] = pos
     F[:, dim:2 * dim] = vel
     p = Particles(F=F, E=np.zeros((n if lay["E_WIDTH"] else 0, max(lay["E_WIDTH"], 1))),
                   I=_aligned((n, lay["I_WIDTH"]), np.int32))
-    c = Cells(head=np.full(n_cells, -1, dtype=np.int32),
-              unit_static=np.zeros(n_unit, np.int32), unit_moving=np.zeros(n_unit, np.int32),
-              unit_vsum=np.zeros((n_unit, dim)))
+    c = Cells(head=np.full(n_cells, -1, dtype=np.int32))
     g = Geometry(*tables)
     q = Queue(heap=np.zeros(n, np.int32), key=np.zeros(n),
               bhead=np.full(n_buckets + 1, -1, np.int32), cal=np.ones(2))
-    nh = n if hopping else 0
-    lists = Lists(moving=np.zeros(n, np.int32), removed=np.zeros(nh, np.int32),
-                  removed_time=np.zeros(nh), u0=np.zeros(n if budget else 0),
-                  rank=np.full(nh, -1, np.int32))
+    nr = n if removes else 0
+    lists = Lists(moving=np.zeros(n, np.int32), removed=np.zeros(nr, np.int32),
+                  removed_time=np.zeros(nr))
     return State(p=p, c=c, g=g, q=q, l=lists, prm=prm, iprm=iprm,
-                 clock=np.zeros(2), cnt=np.zeros(len(COUNTERS), dtype=np.int64),
-                 bud=np.zeros(len(BUDGET) if budget else 0),
-                 work=np.zeros(2 * dim), iwork=np.zeros(nh + dim, dtype=np.int64))
+                 clock=np.zeros(2), cnt=np.zeros(len(counter_names()), dtype=np.int64),
+                 x=tuple(x_arrays), work=np.zeros(2 * dim), iwork=np.zeros(dim, np.int64))
 
 
-def state_bytes(n: int, n_cells: int, dim: int, hopping: bool = False,
-                budget: bool = False, unit_side: int = 0) -> int:
+def state_bytes(n: int, n_cells: int, dim: int, removes: bool = False, ctxs=None,
+                columns=()) -> int:
     """Bytes that :func:`allocate` takes for n particles and n_cells cell heads (the
-    per-particle rows, queue, lists, cell heads and the hopping grid of
-    :func:`hop_unit_side`), without allocating."""
-    lay = layout(dim)
+    per-particle rows, queue, lists, cell heads and the named effects' arrays, `ctxs`
+    as in :func:`effect_arrays`), without allocating."""
+    lay = layout(dim, columns)
     n_buckets = 1 << max(6, int(np.ceil(np.log2(max(n // 8, 1)))))
     per = 8 * lay["F_WIDTH"] + 8 * lay["E_WIDTH"] + 4 * lay["I_WIDTH"] + 4 + 12
-    per += 24 if hopping else 0
-    per += 8 if budget else 0
+    per += 12 if removes else 0
     cells = 4 * n_cells
-    cells += (unit_side ** dim) * (8 + 8 * dim) if unit_side else 0
-    return int(n * per + cells + 4 * (n_buckets + 1) + 16 + 8 * dim)
+    extra = 0
+    for name, arr in registry.state_arrays():
+        if ctxs and name in ctxs:
+            extra += int(np.prod(arr.shape(ctxs[name]))) * np.dtype(arr.dtype).itemsize
+    return int(n * per + cells + extra + 4 * (n_buckets + 1) + 16 + 8 * dim)
 
 
 def named_arrays(state: State) -> dict:
-    """Every array of the state by a dotted name ("p.F", "clock", ...)."""
+    """Every array of the state by a dotted name ("p.F", "clock", "x.hopping.rank",
+    ...)."""
     out = {}
     for gname in GROUPS:
         group = getattr(state, gname)
         for field in group._fields:
             out[f"{gname}.{field}"] = getattr(group, field)
-    for name in ("prm", "iprm", "clock", "cnt", "bud"):
+    for name in ("prm", "iprm", "clock", "cnt"):
         out[name] = getattr(state, name)
+    for (effect, arr), a in zip(registry.state_arrays(), state.x):
+        out[f"x.{effect}.{arr.name}"] = a
     return out
 
 
@@ -232,7 +254,7 @@ def nbytes_per_particle(state: State) -> float:
     """Memory of the state that grows with the system (particle rows, queue, lists,
     cell and bucket heads; not the small constant tables), in bytes per particle."""
     n = state.p.F.shape[0]
-    total = state.iwork.nbytes
+    total = state.iwork.nbytes + sum(a.nbytes for a in state.x)
     for gname in ("p", "c", "q", "l"):
         group = getattr(state, gname)
         for field in group._fields:
@@ -306,6 +328,35 @@ class StateView:
         return _readonly(self._e.particle_collisions)
 
     @property
+    def diameters(self) -> np.ndarray:
+        """(N,) diameters (1 without the sizes effect)."""
+        return _readonly(self._e.diameters)
+
+    @property
+    def masses(self) -> np.ndarray:
+        """(N,) masses in units of the mass of a particle of diameter 1 (1 without the
+        sizes effect)."""
+        return _readonly(self._e.masses)
+
+    @property
+    def angular_velocities(self):
+        """(N, 1) in 2D, (N, 3) in 3D: angular velocities (radians per engine time unit)
+        of the spin effect, or None without it."""
+        return None if not self._e.has_column("OMEGA") else \
+            _readonly(self._e.column("OMEGA"))
+
+    @property
+    def moments_of_inertia(self):
+        """(N,) moments of inertia I = q m a^2 (a the radius; the spin effect's readout),
+        or None when no effect gives the particles spin."""
+        name = "moments_of_inertia"
+        return _readonly(self._e.readout(name)) if self._e.has_readout(name) else None
+
+    def column(self, name: str) -> np.ndarray:
+        """An effect's per-particle column (Engine.column)."""
+        return _readonly(self._e.column(name))
+
+    @property
     def moving_ids(self) -> np.ndarray:
         """Ids of the particles that have moved, in the order they started moving."""
         return _readonly(self._e.moving_ids)
@@ -333,27 +384,30 @@ class StateView:
         """(N,) bool: particles with flag `name` set: "moving" (has moved), "removed"
         (hopped out of the plane), "type_I" (inelastic type of the ambient effect)."""
         key = name.upper()
-        if key not in FLAG_BITS:
-            raise ValueError(f"unknown flag {name!r}; choose from moving, removed, type_I")
-        return _readonly(self._e._caller((self._e._flags_internal() & FLAG_BITS[key]) != 0))
+        bits = flag_bits()
+        if key not in bits:
+            raise ValueError(f"unknown flag {name!r}; choose from "
+                             f"{', '.join(k.lower() for k in bits)}")
+        return _readonly(self._e._caller((self._e._flags_internal() & bits[key]) != 0))
 
     @property
     def live_moving_ids(self) -> np.ndarray:
         """Moving particles that are still in the plane (not removed)."""
         ids = self._e._state.l.moving[: self._e._state.cnt[COUNTERS.index("moving")]]
-        ids = ids[(self._e._flags_internal()[ids] & FLAG_BITS["REMOVED"]) == 0]
+        ids = ids[(self._e._flags_internal()[ids] & CORE_FLAG_BITS["REMOVED"]) == 0]
         return _readonly(self._e._order[ids])
 
     def counter(self, name: str) -> int:
         return self._e.counter(name)
 
-    def momentum_budget(self, t=None) -> dict:
-        """The radial-momentum budget at time t (engine.momentum_budget)."""
-        return self._e.momentum_budget(t)
+    def readout(self, name: str, *args):
+        """An effect's read-back of the state (Engine.readout), e.g.
+        ``readout("momentum_budget", t)``."""
+        return self._e.readout(name, *args)
 
     @property
     def counters(self) -> dict:
-        return {k: self._e.counter(k) for k in PUBLIC_COUNTERS}
+        return {k: self._e.counter(k) for k in public_counters()}
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

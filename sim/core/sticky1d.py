@@ -331,6 +331,19 @@ class StickyView:
         return self._e.positions(t, wrap=wrap).reshape(self.n, 1)
 
     @property
+    def diameters(self) -> np.ndarray:
+        """(N,) rod lengths: all 1."""
+        return np.ones(self.n)
+
+    @property
+    def masses(self) -> np.ndarray:
+        """(N,) masses: all 1 (a cluster's mass is the sum of its rods')."""
+        return np.ones(self.n)
+
+    angular_velocities = None       # rods have no spin
+    moments_of_inertia = None
+
+    @property
     def velocities(self) -> np.ndarray:
         v = self._e.velocities.reshape(self.n, 1)
         v.flags.writeable = False
