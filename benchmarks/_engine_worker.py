@@ -65,9 +65,29 @@ def shock(box, seed, lam=0.0):
     return pos, vel
 
 
+def particles(spec, pos, box, rng_seed):
+    """Engine effects and positions of the gas's particle kind: "plain" (unit smooth
+    disks), "bidisperse" (sizes 1:1.4, equal numbers, mass ~ area, repacked at the same
+    area fraction), "spin" (rough unit disks, beta = 0)."""
+    kind = spec.get("particles", "plain")
+    n, dim = pos.shape
+    if kind == "plain":
+        return pos, {}, box
+    if kind == "spin":
+        return pos, {"spin": {"beta": 0.0}}, box
+    small = 1.0 / (0.5 + 0.5 * 1.4)
+    d = np.r_[np.full(n // 2, 1.4 * small), np.full(n - n // 2, small)]
+    box = box * np.mean(d ** dim) ** (1.0 / dim)          # the same area fraction
+    p = random_packing(n, box, dim, np.random.default_rng(rng_seed), diameters=d)
+    order = spatial_order(p)
+    return p[order], {"sizes": {"diameters": d[order]}}, box
+
+
 def run_gas(spec):
     pos, vel, box = gas(spec["n"], spec.get("seed", 0), spec.get("dim", 2))
     kw = {"diagnostics": True} if spec.get("diagnostics") else {}
+    if spec.get("particles", "plain") != "plain":
+        pos, kw["effects"], box = particles(spec, pos, box, spec.get("seed", 0))
     e = Engine(pos, vel, box, **kw)
     rate = 0.644 * spec["n"]                      # collisions per unit time at phi = 0.2
     e.run_until(2.0)

@@ -2,7 +2,7 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,sizes,paper,order,ambient,big,hopping,counts]
+                                [--cases gas,sizes,particles,paper,order,ambient,big,hopping,counts]
                                 [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
@@ -17,6 +17,8 @@ core, alternating between the engines, so load and cache state hit them alike:
   particle; the cost per collision at N = 1e5 over N = 1e4;
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
+* particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
+  (spin), alternating: the cost per collision of particle data;
 * counts: pair checks per collision (the diagnostics kernel, a separate run);
 * paper: the paper's shock scene (L = 1000, phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1) to
   1e6 t_c, decade by decade, this tree against the baseline;
@@ -403,7 +405,34 @@ def case_hopping(args, out):
     return text + ("\n\n" + "\n".join(notes) if notes else "")
 
 
-CASES = {"gas": case_gas, "sizes": case_sizes, "counts": case_counts, "paper": case_paper,
+def case_particles(args, out):
+    """The cost of particle data: the elastic gas at area fraction 0.2 with unit smooth
+    disks (plain), a bidisperse mixture (1:1.4, equal numbers, mass ~ area) and rough
+    unit disks (spin, beta = 0), alternating in one run; the cost per collision of each
+    over plain."""
+    ns = [10_000] if args.quick else [10_000, 100_000]
+    coll = 1e6 if args.quick else 2e6
+    kinds = ("plain", "bidisperse", "spin")
+    rows, res = [], {}
+    for n in ns:
+        runs = {k: [] for k in kinds}
+        for _ in range(args.repeats):
+            for k in kinds:
+                runs[k].append(worker({"case": "gas", "n": n, "collisions": coll,
+                                       "particles": k}))
+        b = {k: best(v) for k, v in runs.items()}
+        res[n] = b
+        for k in kinds:
+            r = b[k]
+            rows.append([f"{n:.0e}", k, fmt(rate(r)), f"{rate(b['plain']) / rate(r):.3f}",
+                         f"{r['events'] / r['collisions']:.3f}",
+                         fmt(r["bytes_per_particle"], 4)])
+    out["particles"] = {str(k): v for k, v in res.items()}
+    return table(["N", "particles", "M coll/s", "cost per collision / plain",
+                  "events/coll", "bytes/particle"], rows)
+
+
+CASES = {"gas": case_gas, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
          "order": case_order, "ambient": case_ambient, "big": case_big,
          "hopping": case_hopping}
 
