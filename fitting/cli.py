@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 __all__ = ["register", "run_fit"]
 
@@ -49,6 +50,7 @@ def run_fit(args) -> int:
     dispatcher prints them as one line and exits with status 2."""
     from shockbase.curves import load_curves
     from shockbase.errors import InputError
+    from shockbase.files import check_distinct
 
     from .bundled import DEFAULT_MODELS, compare_bundled
     from .compare import compare_models, unique_stem
@@ -81,6 +83,11 @@ def run_fit(args) -> int:
                               window=args.window, d=d, space=args.space, lam=lam,
                               label=curve.label, meta=curve.meta)
         stem = unique_stem(curve.label, used)
+        # a fit written over its own data (shock fit RUN.csv -o . with stem RUN) or over
+        # another input is refused, with or without --force
+        check_distinct([Path(args.out) / f"{stem}.{e}" for e in ("csv", "json", "png", "pdf")],
+                       [q for p in args.data for q in (p, Path(p).with_suffix(".json"))],
+                       f"the fit of {path}")
         comp.check_target(args.out, stem, force=args.force)
         done.append((comp, stem))
     for comp, stem in done:

@@ -14,6 +14,7 @@ from shockbase import VERSION
 from shockbase.errors import InputError
 from shockbase.files import atomic_savez, atomic_write_text
 from shockbase.files import slug as _slug
+from shockbase.readers import content, read_npz
 from sim import RunStoppedError, load_ensemble, read_result, run_ensemble
 from sim.results import check_result_target, save_result
 
@@ -75,13 +76,13 @@ class FigureData:
 
     @classmethod
     def load(cls, path) -> "FigureData":
-        with np.load(Path(path).with_suffix(".npz"), allow_pickle=False) as f:
-            arrays = {k: f[k] for k in f.files if k != "meta_json"}
-            meta = json.loads(str(f["meta_json"]))
+        npz = Path(path).with_suffix(".npz")
+        arrays, meta = read_npz(npz, "figure data")
         if meta.get("schema") != FIGURE_DATA_SCHEMA:
             raise InputError(f"{path} is not figure data of this version")
-        return cls(meta["figure"], meta["scale"], arrays, meta["numbers"], meta["info"],
-                   meta["inputs"], meta["cost"])
+        with content(npz, "figure data"):
+            return cls(meta["figure"], meta["scale"], arrays, meta["numbers"], meta["info"],
+                       meta["inputs"], meta["cost"])
 
 
 def _jsonable(o):

@@ -30,6 +30,7 @@ import numpy as np
 
 from .errors import InputError
 from .files import atomic_write_text
+from .readers import read_json, read_text
 
 __all__ = ["Curve", "load_curves", "load_curve", "read_metadata", "write_curve"]
 
@@ -77,30 +78,59 @@ def _is_number(s):
         return False
 
 
+_DECIMAL_COMMA = re.compile(r"^[+-]?(\d+,\d*|,\d+)([eE][+-]?\d+)?$")
+_DELIM_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", None: "whitespace"}
+
+
+def _delimiter(lines):
+    """The column separator of the first data lines: ';' or tab if any has one, else
+    ',' - unless the commas are decimal commas between whitespace-separated columns -
+    else whitespace (None)."""
+    head = lines[:5]
+    for d in (";", "\t"):
+        if any(d in ln for ln in head):
+            return d
+    commas = [ln for ln in head if "," in ln]
+    if commas and not all(_decimal_comma_row(ln) for ln in commas):
+        return ","
+    return None
+
+
+def _decimal_comma_row(line) -> bool:
+    """Whether `line` is whitespace-separated numbers with decimal commas ("1,5  3,2")."""
+    toks = line.split()
+    return len(toks) >= 2 and all(_is_number(t) or _DECIMAL_COMMA.match(t) for t in toks)
+
+
 def _rows(text):
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    """(rows of stripped cells, the separator) of a curve file's text; comment lines
+    ('#') and blank lines dropped, decimal commas read as points when the separator is
+    not a comma."""
+    lines = [ln.replace("\ufeff", "") for ln in text.splitlines()]
+    lines = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         return [], ","
-    delim = ";" if any(";" in ln for ln in lines[:5]) else ("\t" if "\t" in lines[0] else ",")
-    rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
-    if delim == ";":  # locale with decimal commas
-        rows = [[c.replace(",", ".") for c in r] for r in rows]
-    return [[c.strip() for c in r] for r in rows], delim
+    delim = _delimiter(lines)
+    if delim is None:
+        rows = [ln.split() for ln in lines]
+    else:
+        rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
+    rows = [[c.strip() for c in r] for r in rows]
+    if delim != ",":  # a locale with decimal commas
+        rows = [[c.replace(",", ".") if _DECIMAL_COMMA.match(c) else c for c in r]
+                for r in rows]
+    return rows, delim
 
 
 def read_metadata(path) -> dict:
     """The JSON sidecar of a CSV (same stem, .json), or {} if there is none."""
     side = Path(path).with_suffix(".json")
     if side.exists():
-        try:
-            with open(side) as fh:
-                return json.load(fh)
-        except json.JSONDecodeError as exc:
-            raise InputError(f"{side}: not valid JSON ({exc})") from None
+        return read_json(side, "curve sidecar (JSON)")
     return {}
 
 
-def _floats(col, path, what):
+def _floats(col, path, what, delim=","):
     out = []
     for i, c in enumerate(col):
         if c == "":
@@ -109,7 +139,8 @@ def _floats(col, path, what):
         try:
             out.append(float(c))
         except ValueError:
-            raise InputError(f"{path}: {what} row {i + 1}: {c!r} is not a number") from None
+            raise InputError(f"{path}: {what} row {i + 1}: {c!r} is not a number (read as "
+                             f"{_DELIM_NAMES[delim]}-separated columns)") from None
     return np.array(out, dtype=float)
 
 
@@ -117,15 +148,7 @@ def load_curves(path, sort=None) -> list[Curve]:
     """All curves in a CSV file (one for the project format, one per WebPlotDigitizer
     dataset). ``sort`` (default: True for WebPlotDigitizer, False otherwise) sorts by t."""
     path = Path(path)
-    if not path.exists():
-        raise InputError(f"no such data file: {path}")
-    if path.is_dir():
-        raise InputError(f"{path} is a folder, not a data file")
-    try:
-        text = path.read_text()
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text (CSV) file") from None
-    rows, _ = _rows(text)
+    rows, delim = _rows(read_text(path, "data"))
     if not rows:
         raise InputError(f"{path}: no data rows")
     meta = read_metadata(path)
@@ -134,17 +157,19 @@ def load_curves(path, sort=None) -> list[Curve]:
     if all(_is_number(c) for c in first if c != ""):
         # headerless: WebPlotDigitizer "x,y" (one dataset), or t,R[,sigma] columns
         data = [r for r in rows if any(c for c in r)]
+        if not data:
+            raise InputError(f"{path}: no data rows (only empty cells)")
         width = {len(r) for r in data}
         if min(width) < 2:
             raise InputError(f"{path}: expected two columns x,y in every row")
         if width - {2, 3} or len(width) > 1:
             raise InputError(f"{path}: a headerless file needs 2 (t,R) or 3 (t,R,sigma_R) "
                              f"columns in every row; found rows of {sorted(width)} columns")
-        t = _floats([r[0] for r in data], path, "x")
-        R = _floats([r[1] for r in data], path, "y")
-        S = _floats([r[2] for r in data], path, "sigma") if width == {3} else None
+        t = _floats([r[0] for r in data], path, "x", delim)
+        R = _floats([r[1] for r in data], path, "y", delim)
+        S = _floats([r[2] for r in data], path, "sigma", delim) if width == {3} else None
         fmt = "webplotdigitizer" if S is None else "project"
-        curves.append(Curve(t, R, S, meta.get("name", path.stem), dict(meta), fmt))
+        curves.append(Curve(t, R, S, str(meta.get("name", path.stem)), dict(meta), fmt))
     elif len(rows) > 1 and all(_norm(c) in ("x", "y") for c in rows[1] if c) and \
             not any(_norm(c) in (_T | _R) - {"x", "y"} for c in first if c):
         # WebPlotDigitizer "export all": names row, X/Y row, data
@@ -153,8 +178,8 @@ def load_curves(path, sort=None) -> list[Curve]:
         for j in range(0, len(rows[1]) - 1, 2):
             col_t = [r[j] if j < len(r) else "" for r in body]
             col_R = [r[j + 1] if j + 1 < len(r) else "" for r in body]
-            t = _floats(col_t, path, f"column {j + 1}")
-            R = _floats(col_R, path, f"column {j + 2}")
+            t = _floats(col_t, path, f"column {j + 1}", delim)
+            R = _floats(col_R, path, f"column {j + 2}", delim)
             keep = ~(np.isnan(t) & np.isnan(R))
             name = names[j] if j < len(names) and names[j] else f"{path.stem}_{j // 2 + 1}"
             curves.append(Curve(t[keep], R[keep], None, name, dict(meta), fmt))
@@ -174,11 +199,15 @@ def load_curves(path, sort=None) -> list[Curve]:
         it, iR = find(_T, "time (t)"), find(_R, "radius (R)")
         iS = find(_S, "sigma", required=False)
         body = rows[1:]
-        t = _floats([r[it] if it < len(r) else "" for r in body], path, "t")
-        R = _floats([r[iR] if iR < len(r) else "" for r in body], path, "R")
+        t = _floats([r[it] if it < len(r) else "" for r in body], path, "t", delim)
+        R = _floats([r[iR] if iR < len(r) else "" for r in body], path, "R", delim)
         S = None if iS is None else _floats([r[iS] if iS < len(r) else "" for r in body],
-                                            path, "sigma")
-        curves.append(Curve(t, R, S, meta.get("name", path.stem), dict(meta), fmt))
+                                            path, "sigma", delim)
+        curves.append(Curve(t, R, S, str(meta.get("name", path.stem)), dict(meta), fmt))
+    for c in curves:
+        if len(c.t) == 0:
+            which = f"dataset {c.name!r} has " if len(curves) > 1 else ""
+            raise InputError(f"{path}: {which}no data rows (only a header)")
     do_sort = (fmt == "webplotdigitizer") if sort is None else sort
     if do_sort:
         for c in curves:

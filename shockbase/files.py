@@ -16,9 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, OutputError
+from .errors import OutputError
+from .readers import read_toml  # noqa: F401  (the TOML reader lives in shockbase.readers)
 
 __all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_savez", "atomic_path",
+           "check_distinct", "read_toml",
            "check_writable", "same_file", "slug"]
 
 
@@ -106,20 +108,20 @@ def same_file(a, b) -> bool:
     return Path(a).resolve() == Path(b).resolve()
 
 
-def read_toml(path, what: str = "scene") -> dict:
-    """The table of a TOML file; a missing file, a folder, bad TOML or a binary file is
-    an InputError naming the file (`what` names what the file should be)."""
-    import tomllib
-
-    path = Path(path)
-    if path.is_dir():
-        raise InputError(f"{path} is a folder, not a {what} file")
-    try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"no {what} file {str(path)!r}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML ({exc})") from None
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text (TOML) file") from None
+def check_distinct(outputs, inputs, what: str = "output", kind: str = "input") -> None:
+    """Refuse, before anything is written, outputs that would land on one of the
+    `inputs` (or on each other): e.g. a curve whose sidecar RUN.json is the result's own
+    RUN.json. `outputs` and `inputs` are iterables of paths (None skipped), `kind` names
+    what the inputs are in the message; raises
+    OutputError (with or without force: an input is never replaced by an output)."""
+    outs = [Path(p) for p in outputs if p is not None]
+    ins = [Path(p) for p in inputs if p is not None]
+    for i, p in enumerate(outs):
+        for q in ins:
+            if same_file(p, q):
+                raise OutputError(f"{what} would write {p}, which is the {kind} {q}; "
+                                  "choose another output name")
+        for o in outs[:i]:
+            if same_file(p, o):
+                raise OutputError(f"{what} would write {p} twice; choose another output "
+                                  "name")

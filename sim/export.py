@@ -22,9 +22,10 @@ from pathlib import Path
 import numpy as np
 
 from shockbase.errors import InputError, OutputError
-from shockbase.files import atomic_path, atomic_write_text, check_writable
+from shockbase.readers import content
+from shockbase.files import atomic_path, atomic_write_text, check_distinct, check_writable
 
-from .results import export_curve, read_result, unpack_snapshots
+from .results import export_curve, read_result, result_paths, unpack_snapshots
 
 __all__ = ["export", "xyz_text", "write_xyz", "write_animation", "SNAPSHOT_SUFFIXES"]
 
@@ -41,11 +42,20 @@ def export(result_path, out, observable="radius", fps=2.0, force=False,
         raise InputError(f"-o {out}: the suffix picks the format: .csv (a curve), .xyz or "
                          ".extxyz (snapshots), .gif (animation); got {out.suffix or 'none'!r}")
     check_writable(out, "export")
+    # no output over an input: a curve's sidecar OUT.json may be the result's RUN.json
+    check_distinct((out, out.with_suffix(".json") if suffix == ".csv" else None),
+                   result_paths(result_path), f"-o {out}", "result's own file")
     if suffix == ".csv":
         p = export_curve(result_path, out, observable, command=command, force=force)
         return [p, p.with_suffix(".json")]
     arrays, meta = read_result(result_path)
-    snaps = unpack_snapshots(arrays)
+    with content(result_path, "result file"):
+        snaps = unpack_snapshots(arrays)
+        for s in snaps:
+            if s.positions.ndim != 2 or s.moving.shape != s.positions.shape[:1] or \
+                    s.type.shape != s.positions.shape[:1]:
+                raise ValueError(f"snapshot at t = {s.t:g} has positions {s.positions.shape}, "
+                                 f"moving {s.moving.shape}, type {s.type.shape}")
     if not snaps:
         raise InputError(f"{result_path} holds no snapshots; give the scene snapshot_times "
                          "(times in t_c) and run it again")

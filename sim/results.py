@@ -36,7 +36,9 @@ import numpy as np
 from shockbase import VERSION
 from shockbase.curves import write_curve
 from shockbase.errors import InputError, OutputError
-from shockbase.files import atomic_savez, atomic_write_text, check_writable, same_file
+from shockbase.files import (atomic_savez, atomic_write_text, check_distinct,
+                             check_writable)
+from shockbase.readers import content, is_npz, npz_meta, read_json, read_npz
 
 from .observables import derived
 from .scene import Scene
@@ -218,29 +220,15 @@ def partial_paths(path) -> tuple[Path, Path]:
     return p, p.with_suffix(".json")
 
 
-def is_npz(path) -> bool:
-    """Whether `path` is a file that starts like an npz (zip) archive."""
-    try:
-        with open(path, "rb") as fh:
-            return fh.read(4) == b"PK\x03\x04"
-    except OSError:
-        return False
-
-
 def existing_meta(path):
     """The metadata of the result or checkpoint file at `path` (npz), None if there is
     no file, or the string "unreadable" for a file that is not one of ours."""
     path = Path(path)
     if not path.exists():
         return None
-    if not is_npz(path):
-        return "unreadable"
     try:
-        with np.load(path, allow_pickle=False) as f:
-            if "meta_json" not in f.files:
-                return "unreadable"
-            return json.loads(str(f["meta_json"]))
-    except (ValueError, OSError, EOFError, KeyError):
+        return npz_meta(path)
+    except InputError:
         return "unreadable"
 
 
@@ -262,11 +250,8 @@ def check_result_target(path, *, force=False, same_scene_ok=None, protect=(),
                           f"{Path(path) / 'result'} (OUT.npz and OUT.json are written)")
     npz, side = result_paths(path)
     pnpz, pside = partial_paths(path)
+    check_distinct((npz, side, pnpz, pside), protect, f"{what} {path}", "checkpoint")
     for p in (npz, side, pnpz, pside):
-        for q in protect:
-            if q is not None and same_file(p, q):
-                raise OutputError(f"{what} {path} would write {p}, which is the checkpoint "
-                                  f"{q}; choose another output name")
         check_writable(p, "output")
     if not force:
         meta = existing_meta(npz)
@@ -352,27 +337,19 @@ def write_result(result, path) -> Path:
 
 def read_result(path) -> tuple[dict, dict]:
     """(arrays, meta) of a file written by `write_result` (or by granular-shock 0.1)."""
-    if Path(path).is_dir():
-        raise InputError(f"{path} is a folder, not a result file")
     npz, _ = result_paths(path)
-    if not npz.exists():
-        raise InputError(f"no result file {npz}")
-    if not is_npz(npz):
-        raise InputError(f"{npz} is not a granular-shock result (not an npz archive)")
-    try:
-        with np.load(npz, allow_pickle=False) as f:
-            arrays = {k: f[k] for k in f.files if k != "meta_json"}
-            if "meta_json" not in f.files:
-                raise InputError(f"{npz} is not a granular-shock result (no metadata)")
-            meta = json.loads(str(f["meta_json"]))
-    except (ValueError, OSError, EOFError) as exc:
-        if isinstance(exc, InputError):
-            raise
-        raise InputError(f"{npz} is not a readable result file ({type(exc).__name__})") \
-            from None
+    if Path(path).is_dir():
+        npz = Path(path)
+    arrays, meta = read_npz(npz, "result")
     if meta.get("kind") == "checkpoint":
         raise InputError(f"{npz} is a checkpoint, not a result; resume it with "
                          "shock simulate --checkpoint ... --resume")
+    with content(npz, "result file"):
+        if not isinstance(meta.get("scene"), dict):
+            raise TypeError("its metadata has no scene table")
+        t = arrays["t"]
+        if t.ndim != 1 or t.dtype.kind not in "fi":
+            raise ValueError(f"its time axis t has shape {t.shape} and dtype {t.dtype}")
     return arrays, meta
 
 
@@ -383,15 +360,36 @@ def load_ensemble(path) -> EnsembleResult:
     arrays, meta = read_result(path)
     if "runs" not in meta or "n_runs" not in meta:
         raise InputError(f"{path} holds a single run, not an ensemble")
-    scene = Scene.from_dict(meta["scene"])
-    t = arrays["t"]
-    snaps = unpack_snapshots(arrays)
-    runs = []
-    for j, rm in enumerate(meta["runs"]):
-        series = {n: arrays[f"{n}_runs"][j] for n in scene.observables}
-        runs.append(RunResult(t=t, series=series, snapshots=snaps if j == 0 else [],
-                              meta=rm))
-    return EnsembleResult(scene, runs)
+    with content(path, "ensemble file"):
+        scene = _scene_of(meta, path)
+        t = arrays["t"]
+        snaps = unpack_snapshots(arrays)
+        runs = []
+        for j, rm in enumerate(meta["runs"]):
+            if not isinstance(rm, dict):
+                raise TypeError(f"run {j}'s metadata is a {type(rm).__name__}")
+            series = {n: _series(arrays[f"{n}_runs"][j], len(t), n)
+                      for n in scene.observables}
+            runs.append(RunResult(t=t, series=series, snapshots=snaps if j == 0 else [],
+                                  meta=rm))
+        return EnsembleResult(scene, runs)
+
+
+def _scene_of(meta, path) -> Scene:
+    """The scene recorded in a file's metadata (errors name the file)."""
+    try:
+        return Scene.from_dict(meta["scene"])
+    except InputError as exc:
+        raise InputError(f"{path}: its scene is not readable ({exc})") from None
+
+
+def _series(a, n, name) -> np.ndarray:
+    """A recorded series checked against the file's time axis (n samples)."""
+    a = np.asarray(a)
+    if a.shape[:1] != (n,) or a.dtype.kind not in "fiub":
+        raise ValueError(f"series {name!r} has shape {a.shape} and dtype {a.dtype}, the "
+                         f"time axis {n} samples")
+    return a
 
 
 def merge_runs(paths, scene: Scene) -> EnsembleResult:
@@ -407,10 +405,12 @@ def merge_runs(paths, scene: Scene) -> EnsembleResult:
     for path in paths:
         arrays, meta = read_result(path)
         if "runs" not in meta:                # a single run's file
-            run_scene_ = Scene.from_dict(meta["scene"])
-            series = {n: arrays[n] for n in run_scene_.observables}
-            ens = EnsembleResult(run_scene_, [RunResult(arrays["t"], series,
-                                                        unpack_snapshots(arrays), meta)])
+            with content(path, "result file"):
+                run_scene_ = _scene_of(meta, path)
+                series = {n: _series(arrays[n], len(arrays["t"]), n)
+                          for n in run_scene_.observables}
+                ens = EnsembleResult(run_scene_, [RunResult(arrays["t"], series,
+                                                            unpack_snapshots(arrays), meta)])
         else:
             ens = load_ensemble(path)
         got = physics(ens.scene.to_dict())
@@ -440,43 +440,50 @@ def export_curve(result_path, out_csv, observable="radius", command=None,
     out_csv = Path(out_csv)
     if out_csv.suffix.lower() != ".csv":
         raise InputError(f"a curve is a .csv file; got {out_csv}")
+    out_side = out_csv.with_suffix(".json")
+    # the curve's sidecar must not be the result's own JSON (RUN.npz -o RUN.csv)
+    check_distinct((out_csv, out_side), result_paths(result_path), f"-o {out_csv}",
+                   "result's own file")
     arrays, meta = read_result(result_path)
     key = f"{observable}_mean"
     if key not in arrays:
         names = sorted(k[:-5] for k in arrays if k.endswith("_mean"))
         raise InputError(f"{result_path} has no observable {observable!r}; it has "
-                         f"{', '.join(names)}")
-    if not force and (out_csv.exists() or out_csv.with_suffix(".json").exists()):
+                         f"{', '.join(names) or 'none (a single run, not an ensemble)'}")
+    if not force and (out_csv.exists() or out_side.exists()):
         try:
-            old = json.loads(out_csv.with_suffix(".json").read_text())
+            old = read_json(out_side, "curve sidecar")
             same = (old["method"]["scene_hash"] == meta["scene_hash"] and
                     old["columns"]["R"] == f"ensemble mean of {observable}" and
                     old["method"].get("realisations") == meta.get("n_runs", 1))
-        except (OSError, ValueError, KeyError, TypeError):
+        except (InputError, KeyError, TypeError, AttributeError):
             same = False
         if not same:
             raise OutputError(f"{out_csv} exists and holds another curve; pass --force "
                               "(force=True) to replace it, or choose another output")
-    t = arrays["t"]
-    R = arrays[key]
-    se = arrays.get(f"{observable}_stderr")
-    keep = np.isfinite(R) & (R > 0)
-    scene = meta["scene"]
-    has_se = se is not None and bool(np.all(np.isfinite(se[keep]) & (se[keep] > 0)))
-    side = {
-        "name": Path(out_csv).stem, "synthetic": False, "simulated": True, "d": scene["dim"],
-        "title": f"simulated {observable}, scene {scene['name']} (L = {scene['box']}, "
-                 f"r = {scene['restitution']}, delta = {scene['delta']})",
-        "source": "granular-shock event-driven simulation",
-        "method": {"scene": scene, "scene_hash": meta["scene_hash"],
-                   "version": meta["version"], "command": command,
-                   "realisations": meta.get("n_runs", 1)},
-        "licence": "MIT (same as the project)",
-        "columns": {"t": "time", "R": f"ensemble mean of {observable}",
-                    "sigma_R": "standard error over the realisations"},
-        "units": {"t": "t_c = 1/(v0 n^(1/d))", "R": "particle diameters",
-                  "sigma_R": "particle diameters"},
-    }
+    with content(result_path, "result file"):
+        t = arrays["t"]
+        R = _series(arrays[key], len(t), key).astype(float)
+        se = arrays.get(f"{observable}_stderr")
+        se = None if se is None else _series(se, len(t), f"{observable}_stderr")
+        keep = np.isfinite(R) & (R > 0)
+        scene = meta["scene"]
+        has_se = se is not None and bool(np.all(np.isfinite(se[keep]) & (se[keep] > 0)))
+        side = {
+            "name": Path(out_csv).stem, "synthetic": False, "simulated": True,
+            "d": scene["dim"],
+            "title": f"simulated {observable}, scene {scene['name']} (L = {scene['box']}, "
+                     f"r = {scene['restitution']}, delta = {scene['delta']})",
+            "source": "granular-shock event-driven simulation",
+            "method": {"scene": scene, "scene_hash": meta["scene_hash"],
+                       "version": meta["version"], "command": command,
+                       "realisations": meta.get("n_runs", 1)},
+            "licence": "MIT (same as the project)",
+            "columns": {"t": "time", "R": f"ensemble mean of {observable}",
+                        "sigma_R": "standard error over the realisations"},
+            "units": {"t": "t_c = 1/(v0 n^(1/d))", "R": "particle diameters",
+                      "sigma_R": "particle diameters"},
+        }
     return write_curve(out_csv, t[keep], R[keep], se[keep] if has_se else None, meta=side,
                        fmt=("%.10g", "%.10g", "%.6g"),
                        header_comment=f"simulated: {observable} of scene {scene['name']!r} "

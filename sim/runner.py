@@ -16,13 +16,14 @@ import numpy as np
 from shockbase import VERSION
 from shockbase.errors import InputError
 from shockbase.files import atomic_savez
+from shockbase.readers import content, read_npz
 
 from .core.engine import (EVENT_LIMIT, EventLimitError, RunStoppedError, duration_text,
                           project_events)
 from .initial import build_system
 from .observables import measure
-from .results import (SCHEMA, UNITS, RunResult, Snapshot, existing_meta, is_npz,
-                      pack_snapshots, unpack_snapshots)
+from .results import (SCHEMA, UNITS, RunResult, Snapshot, existing_meta, pack_snapshots,
+                      unpack_snapshots)
 from .schedule import sample_times
 from .scene import Scene
 
@@ -84,7 +85,13 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     continued = loaded.continued if loaded is not None else None
     if loaded is not None:
         start, series, snapshots = loaded.next_sample, loaded.series, loaded.snapshots
-        eng.load_state_dict(loaded.state)
+        try:
+            with content(checkpoint, "checkpoint"):
+                eng.load_state_dict(loaded.state)
+        except InputError as exc:
+            msg = str(exc)
+            raise InputError(msg if str(checkpoint) in msg else f"{checkpoint}: {msg}") \
+                from None
         # the times the samples so far were taken at, to the bit: a continued run's
         # longer grid may differ from them in the last place
         times[:start] = loaded.times_done
@@ -243,59 +250,55 @@ def read_checkpoint(path, scene, seed):
     n_samples and snapshots after its t_end differ, and its sample times come first in
     this scene's); `continued` is then {"scene_hash", "t_end"} of that run (also when
     the checkpoint is of a continuation already), else None."""
-    if Path(path).is_dir():
-        raise InputError(f"checkpoint {path} is a folder, not a file")
-    if not is_npz(path):
-        raise InputError(f"{path} is not a granular-shock checkpoint (not an npz archive)")
-    try:
-        with np.load(path, allow_pickle=False) as ck:
-            files = set(ck.files)
-            if "meta_json" not in files:
-                if "state_pos" in files:
-                    raise InputError(
-                        f"{path} is a checkpoint of granular-shock 0.1, whose engine state "
-                        "this version cannot resume; rerun the scene (or finish the run "
-                        "with version 0.1)")
-                raise InputError(f"{path} is not a granular-shock checkpoint")
-            meta = json.loads(str(ck["meta_json"]))
-            if meta.get("kind") != "checkpoint":
-                raise InputError(f"{path} is a result file, not a checkpoint")
-            whose = f"(scene {meta['scene'].get('name')!r}, seed {meta['seed']})"
-            if int(meta["seed"]) != int(seed):
-                raise InputError(f"checkpoint {path} belongs to another scene or seed {whose}")
-            continued = meta.get("continued_from")
-            earlier = scene
-            if meta["scene_hash"] != scene.hash():
-                try:
-                    earlier = Scene.from_dict(meta["scene"])
-                    why = scene.continuation_problem(earlier)
-                except InputError as exc:
-                    why = f"its scene is not readable here ({exc})"
-                if why is not None:
-                    raise InputError(f"checkpoint {path} belongs to another scene or seed "
-                                     f"{whose}: {why}")
-                if (earlier.t_end, earlier.n_samples) != (scene.t_end, scene.n_samples):
-                    continued = {"scene_hash": meta["scene_hash"],
-                                 "t_end": float(earlier.t_end)}
-            n_next = int(meta["next_sample"])
-            # checkpoints before times_done: the samples were taken on their own scene's grid
-            done = (ck["times_done"] if "times_done" in files
-                    else sample_times(earlier)[:n_next])
-            state = {k: ck[k] for k in files if k.startswith(("state.", "engine_"))}
-            series = {k: list(ck[f"series_{k}"]) for k in scene.observables}
-            snaps = unpack_snapshots({k: ck[k] for k in files if k.startswith("snapshot")})
-            wall = meta.get("wall_time_s")
-            return Checkpoint(n_next, series, snaps, state,
-                              None if wall is None else float(wall), continued,
-                              wall is not None and meta.get("wall_time_complete", True),
-                              np.asarray(done, float))
-    except InputError:
-        raise
-    except (ValueError, OSError, EOFError, KeyError) as exc:
-        raise InputError(f"{path} is not a readable checkpoint ({type(exc).__name__}: "
-                         f"{exc})") from None
-
-
+    arrays, meta = read_npz(path, "checkpoint", meta=False)
+    if meta is None:
+        if "state_pos" in arrays:
+            raise InputError(
+                f"{path} is a checkpoint of granular-shock 0.1, whose engine state "
+                "this version cannot resume; rerun the scene (or finish the run "
+                "with version 0.1)")
+        raise InputError(f"{path} is not a granular-shock checkpoint")
+    if meta.get("kind") != "checkpoint":
+        raise InputError(f"{path} is a result file, not a checkpoint")
+    with content(path, "checkpoint"):
+        whose = f"(scene {meta['scene'].get('name')!r}, seed {meta['seed']})"
+        if int(meta["seed"]) != int(seed):
+            raise InputError(f"checkpoint {path} belongs to another scene or seed {whose}")
+        continued = meta.get("continued_from")
+        earlier = scene
+        if meta["scene_hash"] != scene.hash():
+            try:
+                earlier = Scene.from_dict(meta["scene"])
+                why = scene.continuation_problem(earlier)
+            except InputError as exc:
+                why = f"its scene is not readable here ({exc})"
+            if why is not None:
+                raise InputError(f"checkpoint {path} belongs to another scene or seed "
+                                 f"{whose}: {why}")
+            if (earlier.t_end, earlier.n_samples) != (scene.t_end, scene.n_samples):
+                continued = {"scene_hash": meta["scene_hash"],
+                             "t_end": float(earlier.t_end)}
+        n_next = int(meta["next_sample"])
+        # checkpoints before times_done: the samples were taken on their own scene's grid
+        done = np.asarray(arrays["times_done"] if "times_done" in arrays
+                          else sample_times(earlier)[:n_next], float)
+        if not 0 <= n_next <= len(sample_times(scene)) or done.shape != (n_next,):
+            raise ValueError(f"it says {n_next} samples are done but holds "
+                             f"{done.shape} sample times")
+        state = {k: v for k, v in arrays.items() if k.startswith(("state.", "engine_"))}
+        series = {}
+        for k in scene.observables:
+            a = arrays[f"series_{k}"]
+            if len(a) != n_next:
+                raise ValueError(f"series {k!r} holds {len(a)} samples, not {n_next}")
+            series[k] = list(a)
+        snaps = unpack_snapshots({k: v for k, v in arrays.items()
+                                  if k.startswith("snapshot")})
+        wall = meta.get("wall_time_s")
+        return Checkpoint(n_next, series, snaps, state,
+                          None if wall is None else float(wall), continued,
+                          wall is not None and meta.get("wall_time_complete", True),
+                          done)
 
 
 def check_checkpoint(path, scene, seed, *, resume=False, force=False) -> None:

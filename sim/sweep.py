@@ -27,7 +27,8 @@ import json
 from pathlib import Path
 
 from shockbase.errors import InputError
-from shockbase.files import atomic_write_text, check_writable, read_toml, slug
+from shockbase.files import atomic_write_text, check_writable, slug
+from shockbase.readers import content, read_json, read_toml
 
 from .core.engine import RunStoppedError
 from .ensemble import run_ensemble
@@ -135,10 +136,12 @@ def _write_index(out_dir, scenes, status) -> Path:
     path = Path(out_dir) / "index.json"
     entries = {}
     if path.exists():
+        # an index that is not readable is rebuilt from the outputs (it is only a map)
         try:
-            old = json.loads(path.read_text())
-            entries = {e["file"]: e for e in old.get("entries", []) if "file" in e}
-        except (ValueError, KeyError, TypeError, AttributeError):
+            old = read_json(path, "sweep index")
+            with content(path, "sweep index"):
+                entries = {e["file"]: e for e in old.get("entries", []) if "file" in e}
+        except InputError:
             entries = {}
     for s in scenes:
         f = output_path(out_dir, s).name
