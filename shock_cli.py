@@ -4,7 +4,8 @@ Each package contributes its subcommands through a ``register(subparsers)`` func
 its own ``cli`` module, so the dispatcher knows no physics and a package can grow its
 commands without touching the others. Errors a user can cause (``ShockError``: bad input,
 an output that cannot be written or must not be replaced) end as one line on stderr and
-exit status 2; Ctrl-C exits with 130.
+exit status 2; Ctrl-C, SIGTERM and SIGHUP keep what was done and exit with 128 + the
+signal's number (130, 143, 129; :mod:`shockbase.signals`), a second signal at once.
 """
 from __future__ import annotations
 
@@ -43,16 +44,21 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     from shockbase.errors import ShockError
 
+    from shockbase import signals
+
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        result = args.func(args)
-    except KeyboardInterrupt:
-        print(f"shock {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except (ShockError, OSError) as exc:
-        print(f"shock {args.command}: {_one_line(exc)}", file=sys.stderr)
-        return 2
+    with signals.stop_on_signals():
+        try:
+            result = args.func(args)
+        except KeyboardInterrupt as exc:
+            signum = getattr(exc, "signum", signals.received())
+            how = f" by {signals.signal.Signals(signum).name}" if signum else ""
+            print(f"shock {args.command}: interrupted{how}", file=sys.stderr)
+            return signals.exit_status(signum or signals.signal.SIGINT)
+        except (ShockError, OSError) as exc:
+            print(f"shock {args.command}: {_one_line(exc)}", file=sys.stderr)
+            return 2
     return int(result or 0)
 
 

@@ -4,13 +4,16 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from shockbase import signals
+
 
 def register(sub) -> None:
     p = sub.add_parser("simulate", help="run a scene (TOML) and write results (npz + json)",
                        description="Run every seed of a scene and write the ensemble "
                        "(per-run series, mean, standard error) to OUT.npz + OUT.json. "
                        "Times are in units of t_c = 1/(v0 n^(1/d)), lengths in diameters. "
-                       "A run that stops early (Ctrl-C: exit 130; an inelastic collapse: "
+                       "A run that stops early (Ctrl-C, SIGTERM, SIGHUP: exit 128 + the signal's "
+                       "number, 130 for Ctrl-C; an inelastic collapse: "
                        "exit 2) is written beside as OUT.partial.npz; an existing complete "
                        "OUT.npz is never replaced without --force.")
     p.add_argument("scene", help="scene file (TOML), or the name of a bundled scene "
@@ -46,7 +49,8 @@ def register(sub) -> None:
                        description="Every combination of the [sweep] lists is one scene, "
                        "written to OUT/<name>-<hash>.npz; OUT/index.json maps each file to "
                        "its values. Resumable: a scene whose output exists is skipped. "
-                       "Example: data/sweeps/delta_restitution.toml. Ctrl-C exits 130, an "
+                       "Example: data/sweeps/delta_restitution.toml. Ctrl-C (SIGTERM, SIGHUP) "
+                       "exits 128 + the signal's number, an "
                        "inelastic collapse in any scene 2.")
     w.add_argument("sweep", help="scene file with a [sweep] table of lists, or the name of "
                    "a bundled sweep (delta_restitution)")
@@ -105,7 +109,7 @@ def _sweep(args) -> int:
     if status == "interrupted":
         print(f"shock sweep: interrupted; run it again to continue (index: "
               f"{Path(args.out) / 'index.json'})", file=sys.stderr)
-        return 130
+        return signals.exit_status()
     if status == "stopped":
         print("shock sweep: at least one scene could not go on (an inelastic collapse or a "
               "cost beyond the event limit; their runs up to it are in .partial.npz files; "
@@ -128,6 +132,7 @@ def _simulate(args) -> int:
     scene = Scene.load(scene_path(args.scene))
     if args.seed:
         scene = scene.replace(seeds=tuple(args.seed))
+    check_feasible(scene)           # its sizes, before anything reads or builds
     if args.checkpoint_every <= 0 or args.checkpoint_every != args.checkpoint_every:
         raise InputError(f"--checkpoint-every must be a positive number of seconds, got "
                          f"{args.checkpoint_every}")
@@ -183,4 +188,4 @@ def _simulate(args) -> int:
         print(f"{status}: {len(result.runs)} run(s) of scene {scene.name!r} -> {path} "
               f"(+ {Path(path).with_suffix('.json').name})" + (f"; {note}" if note else ""),
               file=sys.stdout if status == "complete" else sys.stderr)
-    return 0 if status == "complete" else 130
+    return 0 if status == "complete" else signals.exit_status()

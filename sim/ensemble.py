@@ -11,10 +11,11 @@ import socket
 from concurrent.futures import (FIRST_COMPLETED, Executor, ProcessPoolExecutor,
                                 wait)
 
+from shockbase import signals
 from shockbase.errors import InputError
 
 from .core.engine import RunStoppedError
-from .initial import check_feasible
+from .initial import WORKER_BYTES, check_count, check_feasible
 from .results import EnsembleResult
 from .runner import run_scene
 from .scene import Scene
@@ -93,7 +94,7 @@ def run_ensemble(scene: Scene, executor: Executor | None = None,
 
     own = executor is None
     serial = own and (len(scene.seeds) == 1 or max_workers == 1)
-    workers = 1 if serial else (max_workers or min(len(scene.seeds), default_workers()))
+    workers = 1 if serial else min(len(scene.seeds), max_workers or default_workers())
     if own:
         check_feasible(scene, concurrent=min(workers, len(scene.seeds)))
     bar = EnsembleProgress(label or f"{scene.name}", scene.t_end, scene.seeds,
@@ -159,8 +160,10 @@ def _parallel(scene, executor, workers, bar, runs, state):
                                      return_when=FIRST_COMPLETED)
                 drain()
             except KeyboardInterrupt:
-                for g in futures:           # the workers got the signal too and
+                for g in futures:           # the workers get the signal too and
                     g.cancel()              # return what they have
+                if own:                     # also when it was sent to this process alone
+                    signals.forward_to_children()
                 continue
             for f in done:
                 if f.cancelled():
@@ -194,6 +197,9 @@ def make_executor(spec: str | None, workers: int | None = None):
     "dask://HOST:PORT" (a Dask cluster; needs the optional dask[distributed])."""
     if workers is not None and workers < 1:
         raise InputError(f"workers must be >= 1, got {workers}")
+    if workers is not None and spec in (None, "local"):
+        check_count(workers, "local worker processes", WORKER_BYTES,
+                    f"use fewer --workers (this machine has {os.cpu_count()} cores)")
     if spec in (None, "local"):
         return None, workers
     if spec == "serial":

@@ -165,31 +165,57 @@ def particles_for(scene) -> int:
         n_imp * max(1, len(scene.impulse_points))
 
 
-def memory_estimate(scene) -> int:
-    """Bytes one realisation of `scene` needs at its peak, estimated from the scene alone:
-    the engine's state (sim.core.state.state_bytes, exact), plus the packing and
-    ordering of the initial state (about 64 d + 64 bytes per particle and 8 per packing
-    cell). Meant to refuse what cannot fit, not to budget."""
+# Bytes per recorded value while a run samples (a float object in a Python list, then
+# its array copy) and per snapshot coordinate/flag; a local worker process's own memory
+# before it builds anything (Python, numpy, numba and a loaded kernel: 169 MB measured
+# on 2026-12-21, docs/architecture.md "Guards").
+SAMPLE_BYTES = 64
+WORKER_BYTES = 160_000_000
+
+
+def cost_parts(scene) -> dict:
+    """What one realisation of `scene` needs, from the scene alone (bytes unless
+    named): "engine" (sim.core.state.state_bytes, exact), "setup" (packing and ordering
+    of the initial state: about 64 d + 64 bytes per particle and 8 per packing cell),
+    "samples" (the sample times and n_samples values of every observable), "snapshots"
+    (positions, float32, and two flags per particle and snapshot), and the counts
+    "particles", "cells" and "sample_reads" (n_samples x particles: every sample reads
+    the particles, one event's worth of work each)."""
     n = particles_for(scene)
     d = scene.dim
     nc = int(scene.box // (scene.cell_size * (1.0 + 1e-9)))
+    cells = n_cells_total(nc, d)
     rsa_cells = float(max(int(scene.box // 1.0000001), 1)) ** d
     hop = scene.effects.get("hopping")
     side = hop_unit_side(scene.box, scene.boundary == "walls",
                          None if hop is None else hop.get("scope", "system"))
-    engine = state_bytes(n, n_cells_total(nc, d), d, hop is not None, unit_side=side)
-    return int(engine + n * (64 * d + 64) + 8 * rsa_cells)
+    n_obs = max(len(scene.observables), 1)
+    return {
+        "engine": int(state_bytes(n, cells, d, hop is not None, unit_side=side)),
+        "setup": int(n * (64 * d + 64) + 8 * rsa_cells),
+        "samples": int(scene.n_samples * (8 + SAMPLE_BYTES * n_obs)),
+        "snapshots": int(len(scene.snapshot_times) * n * (4 * d + 2 + 8 * d)),
+        "particles": n, "cells": cells, "sample_reads": float(scene.n_samples) * n,
+    }
+
+
+def memory_estimate(scene) -> int:
+    """Bytes one realisation of `scene` needs at its peak, estimated from the scene alone
+    (:func:`cost_parts`: engine state, setup, samples, snapshots). Meant to refuse what
+    cannot fit, not to budget."""
+    c = cost_parts(scene)
+    return int(c["engine"] + c["setup"] + c["samples"] + c["snapshots"])
 
 
 def available_memory() -> int:
     """Bytes of memory available to new allocations now (MemAvailable of /proc/meminfo;
     else the physical memory)."""
     try:
-        with open("/proc/meminfo") as fh:
+        with open("/proc/meminfo") as fh:      # not a user's file: no guarded reader
             for line in fh:
                 if line.startswith("MemAvailable:"):
                     return int(line.split()[1]) * 1024
-    except OSError:
+    except (OSError, ValueError, IndexError):
         pass
     try:
         return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
@@ -197,22 +223,60 @@ def available_memory() -> int:
         return 1 << 62
 
 
+def _gib(b) -> str:
+    return f"{b / 2 ** 30:.3g} GiB"
+
+
 def check_feasible(scene, concurrent: int = 1) -> int:
-    """Refuse at once a scene that cannot be built on this machine: the memory of
-    `concurrent` realisations at a time (local worker processes) must fit in the
-    available memory. Returns the estimate in bytes per realisation. Raises InputError
-    naming the numbers and the remedy."""
+    """Refuse at once, before anything is built, a scene whose sizes this machine cannot
+    take: its particles, cells, samples and snapshots (:func:`cost_parts`) in memory,
+    for `concurrent` realisations at a time (local worker processes, each also with its
+    own WORKER_BYTES), plus the whole ensemble's series and snapshots that the calling
+    process collects; and its samples' work (n_samples x particles) within the event
+    limit (sim.core.EVENT_LIMIT). Returns the estimate in bytes per realisation. Raises
+    InputError naming the numbers and the remedy."""
+    from .core.engine import EVENT_LIMIT
+
+    c = cost_parts(scene)
     need = memory_estimate(scene)
-    have = available_memory()
     k = max(1, int(concurrent))
-    if need * k > have:
-        n = particles_for(scene)
-        each = f"{need / 2 ** 30:.3g} GiB" + (f" per run x {k} runs at a time" if k > 1 else "")
-        raise InputError(f"scene {scene.name!r} needs about {each} for {n:,} particles (box = "
-                         f"{scene.box:g}, phi = {scene.phi:g}, dim = {scene.dim}), more than "
-                         f"the {have / 2 ** 30:.3g} GiB of memory available; use a smaller box "
-                         "or phi" + (", or fewer workers" if k > 1 else ""))
+    runs = len(scene.seeds)
+    collected = runs * (c["samples"] + c["snapshots"]) + 3 * c["samples"]
+    total = need * k + (WORKER_BYTES * k if k > 1 else 0) + collected
+    have = available_memory()
+    n = c["particles"]
+    if total > have:
+        parts = {"the engine state": c["engine"], "the initial packing": c["setup"],
+                 f"{scene.n_samples:,} samples x {len(scene.observables)} observables":
+                 c["samples"],
+                 f"{len(scene.snapshot_times)} snapshots": c["snapshots"]}
+        big = max(parts, key=parts.get)
+        each = _gib(need) + (f" per run x {k} runs at a time" if k > 1 else "")
+        fix = ("a smaller box or phi" if big in ("the engine state", "the initial packing")
+               else "fewer samples (n_samples)" if "samples" in big else
+               "fewer snapshot_times")
+        raise InputError(
+            f"scene {scene.name!r} needs about {_gib(total)} ({each}; {n:,} particles, box "
+            f"= {scene.box:g}, phi = {scene.phi:g}, dim = {scene.dim}; most of it "
+            f"{_gib(parts[big])} for {big}), more than the {_gib(have)} of memory "
+            f"available; use {fix}" + (", or fewer workers" if k > 1 else ""))
+    if c["sample_reads"] > EVENT_LIMIT:
+        raise InputError(
+            f"scene {scene.name!r}: n_samples = {scene.n_samples:,} samples of {n:,} "
+            f"particles read {c['sample_reads']:.2g} particle states, more than the event "
+            f"limit of {EVENT_LIMIT:.0e} (days of work); use fewer samples")
     return need
+
+
+def check_count(count, what: str, bytes_each: int, hint: str) -> int:
+    """Refuse at once a number of things (`count` worker processes, sweep points) whose
+    memory, `bytes_each` each, passes the memory available; returns `count`."""
+    have = available_memory()
+    if count * bytes_each > have:
+        raise InputError(f"{count:,} {what} need about {_gib(count * bytes_each)} "
+                         f"({bytes_each / 1e6:.3g} MB each), more than the {_gib(have)} of "
+                         f"memory available; {hint}")
+    return count
 
 
 # ---- the system of one seed of a scene -----------------------------------------------

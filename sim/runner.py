@@ -20,7 +20,7 @@ from shockbase.readers import content, read_npz
 
 from .core.engine import (EVENT_LIMIT, EventLimitError, RunStoppedError, duration_text,
                           project_events)
-from .initial import build_system
+from .initial import build_system, check_feasible
 from .observables import measure
 from .results import (SCHEMA, UNITS, RunResult, Snapshot, existing_meta, pack_snapshots,
                       unpack_snapshots)
@@ -70,6 +70,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     seed = scene.seeds[0] if seed is None else int(seed)
     t_wall0 = time.perf_counter()
     loaded = None
+    check_feasible(scene)               # the scene's sizes, before reading anything
     if resume and checkpoint is not None and Path(checkpoint).exists():
         loaded = read_checkpoint(checkpoint, scene, seed)      # before any long work
     system = build_system(scene, seed)

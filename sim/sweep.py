@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from pathlib import Path
 
 from shockbase.errors import InputError
@@ -32,11 +33,15 @@ from shockbase.readers import content, read_json, read_toml
 
 from .core.engine import RunStoppedError
 from .ensemble import run_ensemble
+from .initial import check_count, check_feasible
 from .results import save_result
 from .scene import Scene
 
 
 INDEX_SCHEMA = "granular-shock/sweep-index/1"
+# memory of one sweep point before it runs: its Scene (0.6 KB measured), its index entry
+# and paths, with room to spare
+SWEEP_POINT_BYTES = 4000
 
 
 def expand_sweep(d: dict) -> list[Scene]:
@@ -75,6 +80,9 @@ def expand_sweep(d: dict) -> list[Scene]:
                              f"({', '.join(sorted(fields))}) or effect.parameter")
         if not isinstance(sweep[k], list) or not sweep[k]:
             raise InputError(f"sweep.{k} must be a non-empty list, got {sweep[k]!r}")
+    count = math.prod(len(sweep[k]) for k in keys)
+    check_count(count, "sweep points (scenes)", SWEEP_POINT_BYTES,
+                "shorten the [sweep] lists")
     scenes = []
     for values in itertools.product(*(sweep[k] for k in keys)):
         changes = dict(zip(keys, values))
@@ -155,6 +163,26 @@ def _write_index(out_dir, scenes, status) -> Path:
     return atomic_write_text(path, text + "\n")
 
 
+def check_sweep(scenes, executor=None, max_workers=None) -> None:
+    """Before any run: every scene of the sweep fits this machine (check_feasible, with
+    the runs that go at once on local processes), and all of them together stay within
+    the event limit in the samples they read."""
+    from .core.engine import EVENT_LIMIT
+    from .ensemble import default_workers
+    from .initial import cost_parts
+
+    reads = 0.0
+    for s in scenes:
+        k = min(len(s.seeds), max_workers or default_workers())
+        check_feasible(s, concurrent=k if executor is None else 1)
+        reads += cost_parts(s)["sample_reads"] * len(s.seeds)
+    if reads > EVENT_LIMIT:
+        raise InputError(f"the sweep's {len(scenes):,} scenes read {reads:.2g} particle "
+                         f"states in their samples, more than the event limit of "
+                         f"{EVENT_LIMIT:.0e} (days of work); shorten the [sweep] lists or "
+                         "use fewer samples")
+
+
 class SweepPaths(list):
     """The output paths of every scene of a sweep, with the sweep's ``status``."""
 
@@ -171,6 +199,7 @@ def run_sweep(scenes, out_dir, executor=None, max_workers=None, progress=False,
     goes on with the others). OUT/index.json lists every file and its values."""
     out_dir = Path(out_dir)
     check_writable(out_dir / "index.json", "sweep output")
+    check_sweep(scenes, executor, max_workers)
     paths = SweepPaths(output_path(out_dir, s) for s in scenes)
     status = {p.name: "complete" for p in paths if p.exists()}
     _write_index(out_dir, scenes, status)

@@ -102,23 +102,104 @@ def _short(v):
     return v
 
 
+KERNEL_DIR_ENV = "GRANULAR_SHOCK_KERNEL_DIR"
+
+
 def kernel_dir() -> Path:
-    """Folder of generated kernel modules: $GRANULAR_SHOCK_KERNEL_DIR, else a per-user
-    cache folder, else the temporary folder."""
-    env = os.environ.get("GRANULAR_SHOCK_KERNEL_DIR")
-    candidates = [Path(env)] if env else []
-    candidates.append(Path.home() / ".cache" / "granular-shock" / "kernels")
-    candidates.append(Path(tempfile.gettempdir()) / "granular-shock-kernels")
-    for c in candidates:
+    """Folder of generated kernel modules and their Numba cache (``__pycache__`` in it):
+    $GRANULAR_SHOCK_KERNEL_DIR, else ~/.cache/granular-shock/kernels, else a private
+    folder of this user in the temporary folder (``granular-shock-kernels-<uid>``).
+
+    The modules are imported and Numba unpickles its cache index, so whoever can write
+    the folder decides what code runs. As ssh checks its keys, a folder is used only
+    if it is this user's and no one else can write it or replace it
+    (:func:`_unsafe_because`); folders it creates are made with mode 0700. An unsafe
+    $GRANULAR_SHOCK_KERNEL_DIR, or no safe folder at all, is refused in one line
+    (InputError) that says to set $GRANULAR_SHOCK_KERNEL_DIR."""
+    env = os.environ.get(KERNEL_DIR_ENV)
+    if env:
+        path, why = _prepare_private_dir(Path(env).expanduser())
+        if why:
+            raise InputError(f"{KERNEL_DIR_ENV}={env}: {why}; set it to a folder you own "
+                             "that no one else can write (chmod 700)")
+        return path
+    tried = []
+    uid = os.geteuid() if hasattr(os, "geteuid") else None
+    for cand in (Path.home() / ".cache" / "granular-shock" / "kernels",
+                 Path(tempfile.gettempdir()) / f"granular-shock-kernels-{uid}"):
+        path, why = _prepare_private_dir(cand)
+        if why is None:
+            return path
+        tried.append(f"{cand}: {why}")
+    raise InputError("no safe folder for generated kernels (" + "; ".join(tried) +
+                     f"); set {KERNEL_DIR_ENV} to a folder you own that no one else can "
+                     "write (chmod 700)")
+
+
+def _prepare_private_dir(path: Path):
+    """(folder, None) when `path` is, or was now made (mode 0700, missing parents too),
+    a folder safe for code (:func:`_unsafe_because`) that can be written, with its
+    ``__pycache__`` likewise; else (path, why not)."""
+    try:
+        _mkdirs_private(path)
+        why = _unsafe_because(path)
+        if why:
+            return path, why
+        _mkdirs_private(path / "__pycache__")     # Numba's cache index is unpickled
+        why = _unsafe_because(path / "__pycache__")
+        if why:
+            return path, why
+        probe = path / f".write-probe-{os.getpid()}"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        return path, f"cannot be used ({exc.strerror or exc})"
+    return path, None
+
+
+def _mkdirs_private(path: Path) -> None:
+    """Create `path` and its missing parents with mode 0700 (os.mkdir is atomic: a folder
+    someone else made first is kept, and then found by :func:`_unsafe_because`)."""
+    missing = []
+    p = path
+    while not os.path.lexists(p) and p != p.parent:
+        missing.append(p)
+        p = p.parent
+    for p in reversed(missing):
         try:
-            c.mkdir(parents=True, exist_ok=True)
-            probe = c / f".write-probe-{os.getpid()}"
-            probe.write_text("")
-            probe.unlink()
-            return c
-        except OSError:
-            continue
-    raise OSError("no writable folder for generated kernels; set GRANULAR_SHOCK_KERNEL_DIR")
+            os.mkdir(p, 0o700)
+        except FileExistsError:
+            pass
+
+
+def _unsafe_because(path: Path) -> str | None:
+    """Why code in `path` could be someone else's, or None: `path` must be a real folder
+    (not a link) owned by this user with no write permission for group or others, and
+    every folder above it owned by this user or root and not writable by others (a
+    shared folder such as /tmp only with its sticky bit, so no one else can rename or
+    replace what is in it)."""
+    if not hasattr(os, "geteuid"):      # pragma: no cover - no POSIX owners (Windows)
+        return None
+    import stat
+
+    uid = os.geteuid()
+    st = os.lstat(path)
+    if stat.S_ISLNK(st.st_mode):
+        return "is a symbolic link"
+    if not stat.S_ISDIR(st.st_mode):
+        return "is not a folder"
+    if st.st_uid != uid:
+        return f"is owned by user {st.st_uid}, not by you ({uid})"
+    if st.st_mode & 0o022:
+        return f"can be written by others (mode {stat.S_IMODE(st.st_mode):04o})"
+    for parent in Path(os.path.realpath(path)).parents:
+        ps = os.stat(parent)
+        if ps.st_uid not in (uid, 0):
+            return f"its parent {parent} is owned by user {ps.st_uid}"
+        if ps.st_mode & 0o022 and not ps.st_mode & stat.S_ISVTX:
+            return (f"its parent {parent} can be written by others (mode "
+                    f"{stat.S_IMODE(ps.st_mode):04o}, no sticky bit)")
+    return None
 
 
 def source(cfg: KernelConfig) -> str:
