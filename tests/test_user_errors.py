@@ -330,7 +330,8 @@ def test_memory_is_estimated_before_building(monkeypatch):
     need = sim.initial.memory_estimate(s)
     n = round(0.2 * 5000.0 ** 2 / (np.pi / 4)) + 4      # disks + the impulse
     assert 150 * n < need < 600 * n
-    monkeypatch.setattr(sim.initial, "available_memory", lambda: need + 1)
+    # room for one realisation and the series the caller collects (a few kB here)
+    monkeypatch.setattr(sim.initial, "available_memory", lambda: int(need * 1.01))
     sim.initial.check_feasible(s)
     with pytest.raises(InputError, match="GiB per run x 2 runs.*fewer workers"):
         sim.initial.check_feasible(s, concurrent=2)
