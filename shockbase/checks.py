@@ -89,11 +89,19 @@ def _first(bad: np.ndarray, a: np.ndarray):
 
 
 def as_float(x, name: str) -> np.ndarray:
+    """`x` as a float64 array; what cannot be one (a string, None, a ragged list) is an
+    InputError naming the argument."""
     try:
         a = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a real number or array of them, got {x!r}") from exc
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"{name} must be a real number or array of them, got "
+                         f"{_short_repr(x)}") from None
     return a
+
+
+def _short_repr(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def check_not_nan(a: np.ndarray, name: str) -> None:

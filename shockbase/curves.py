@@ -113,6 +113,11 @@ def _rows(text):
     delim = _delimiter(lines)
     if delim is None:
         rows = [ln.split() for ln in lines]
+        width = max((len(r) for r in rows[1:]), default=0)
+        if len(rows) > 1 and len(rows[0]) > width:
+            # a header whose names hold spaces ("t [t_c]  R (diameters)"): names are
+            # then apart by two or more spaces
+            rows[0] = [c for c in re.split(r"\s{2,}", lines[0].strip()) if c]
     else:
         rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
     rows = [[c.strip() for c in r] for r in rows]
@@ -199,6 +204,11 @@ def load_curves(path, sort=None) -> list[Curve]:
         it, iR = find(_T, "time (t)"), find(_R, "radius (R)")
         iS = find(_S, "sigma", required=False)
         body = rows[1:]
+        width = max((len(r) for r in body), default=0)
+        if body and max(it, iR) >= width:
+            raise InputError(f"{path}: the header {first} names {len(first)} columns but "
+                             f"the rows hold at most {width} ({_DELIM_NAMES[delim]}-"
+                             "separated); no row has the time and radius columns")
         t = _floats([r[it] if it < len(r) else "" for r in body], path, "t", delim)
         R = _floats([r[iR] if iR < len(r) else "" for r in body], path, "R", delim)
         S = None if iS is None else _floats([r[iS] if iS < len(r) else "" for r in body],

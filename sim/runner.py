@@ -124,6 +124,10 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
 
     def check_cost(ts):
         cost.append((eng.time, eng.counter("events")))
+        if cost[-1][0] <= cost[0][0]:
+            # no time has passed yet (a run resumed from a checkpoint written after the
+            # engine reached its next sample): nothing to project from
+            return
         wall = time.perf_counter() - t_run0
         done = cost[-1][1]
         total = done + project_events(cost, times[-1] * system.t_c)

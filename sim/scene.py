@@ -235,7 +235,10 @@ class Scene:
         if "impulse_points" in d:                 # legacy spelling (granular-shock 0.1)
             pts = d.pop("impulse_points")
             if pts:
-                eff = dict(d.get("effects") or {})
+                eff = d.get("effects") or {}
+                if not hasattr(eff, "items"):
+                    raise InputError(f"effects must be a table of effect tables, got {eff!r}")
+                eff = dict(eff)
                 if "impulse_points" in eff:
                     raise InputError("impulse_points is given twice (top level and "
                                      "effects.impulse_points); keep effects.impulse_points")

@@ -39,6 +39,22 @@ MAX_ITER = 40
 @njit(cache=True)
 def g_scaled(y, s):
     """g_s(y) for finite y > 0, s > 0 (see module docstring)."""
+    if y < 40.0 + 2.0 * s and y > 700.0:
+        # large d: the terms y^k / k! below overflow where exp(-y) underflows (found as
+        # NaN at d = 707, y = 746); each term is formed in logs instead
+        # (the terms are a Poisson weight e^-y y^k / k!: only k within 40 sqrt(y) of y
+        # count, relative to the sum)
+        ly = math.log(y)
+        width = 40.0 * math.sqrt(y) + 40.0
+        k = max(0.0, math.floor(y - width))
+        acc = 0.0
+        while True:
+            c = math.exp(k * ly - math.lgamma(k + 1.0) - y) / (s + k + 1.0)
+            acc += c
+            k += 1.0
+            if k > y + width and c < 1e-17 * acc:
+                break
+        return y * acc
     if y < 40.0 + 2.0 * s:
         term = 1.0
         acc = 1.0 / (s + 1.0)
@@ -132,6 +148,21 @@ def invert_one(alpha, tau, s):
                 return y
         else:
             y = q / (1.0 - b1 * q)
+    elif s > 1.5 and s * math.log(alpha) >= 0.5 * alpha:
+        # the large-alpha series below needs s ln(alpha) small against alpha: for large
+        # d (d = 1254 at alpha = 8) it started Newton at y ~ 4e5 for a root near 1 and
+        # ended in NaN. Here F ~ e^y y^(s+1) / (s+1+y) is solved for v = ln y instead,
+        # from the right (the root of (s+1) v = alpha + ln(s+1)), where Newton on this
+        # convex increasing function converges monotonically; d <= 3 as before
+        v = (alpha + math.log(sp1)) / sp1
+        for _k in range(100):
+            ey = math.exp(v)
+            h = ey + sp1 * v - math.log(sp1 + ey) - alpha
+            dv = h / (ey + sp1 - ey / (sp1 + ey))
+            v -= dv
+            if abs(dv) < 1e-6:
+                break
+        y = math.exp(v)
     else:
         la = math.log(alpha)
         e = 1.0 / alpha

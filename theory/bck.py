@@ -307,7 +307,9 @@ def bck_radius_from_log_tau(log_tau, d):
     af, sf = a.ravel(), 0.5 * d.ravel()
     out = np.zeros(af.shape)
     out[af == np.inf] = np.inf
-    fin = np.isfinite(af)
+    # y ~ exp[(log_tau + ln(s+1))/(s+1)] underflows to 0 below -800 (s+1); the kernel's
+    # double-double exponent would overflow there (NaN at log_tau = -2e300)
+    fin = np.isfinite(af) & (af >= -800.0 * (sf + 1.0))
     if fin.any():
         al = af[fin]
         with np.errstate(over="ignore", under="ignore"):
