@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["real", "integer", "choice", "boolean", "as_float", "check_not_nan",
+__all__ = ["real", "integer", "choice", "boolean", "as_float", "check_not_nan", "broadcast",
            "check_dimension", "check_nonnegative", "check_positive", "check_finite",
            "scalar_or_array", "as_1d", "positive_finite"]
 
@@ -174,3 +174,14 @@ def positive_finite(name, a) -> None:
         i = int(np.flatnonzero(bad)[0])
         raise InputError(f"{name} must be positive and finite; {name}[{i}] = {float(a[i])!r}"
                          + (f" ({int(bad.sum())} bad entries)" if bad.sum() > 1 else ""))
+
+
+def broadcast(*arrays, names="the arguments"):
+    """np.broadcast_arrays of `arrays`; shapes that do not broadcast are an InputError
+    naming `names` and the shapes."""
+    try:
+        return np.broadcast_arrays(*arrays)
+    except ValueError:
+        shapes = ", ".join(str(np.shape(a)) for a in arrays)
+        raise InputError(f"{names} must broadcast to one shape, got shapes {shapes}") \
+            from None

@@ -271,7 +271,8 @@ dims = st.one_of(st.floats(1e-3, 2e3), st.sampled_from(
 @fuzz(60, x=arrays, d=dims, examples=[{"x": False, "d": ""},      # found: TypeError
                                           {"x": 8, "d": 1254},      # found: NaN
                                           {"x": 746.0, "d": 707.0},  # found: NaN
-                                          {"x": -2.009078623505449e+300, "d": 1.0}])
+                                          {"x": -2.009078623505449e+300, "d": 1.0},
+                                          {"x": [], "d": [1, 2]}])   # found: ValueError
 def test_theory_bck_functions(x, d):
     """Finite where the function is; the log-time of y = 0 and the time of y = inf are
     -inf and inf by definition (theory.bck's policy), never NaN."""

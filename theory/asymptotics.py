@@ -37,7 +37,8 @@ import numpy as np
 
 from .bck import CONVENTIONS, _doc
 from shockbase.errors import InputError
-from shockbase.checks import as_float, check_dimension, check_nonnegative, check_not_nan, scalar_or_array
+from shockbase.checks import (as_float, broadcast, check_dimension, check_nonnegative,
+                              check_not_nan, scalar_or_array)
 
 __all__ = [
     "LARGE_TIME_COEFFICIENTS",
@@ -146,7 +147,7 @@ def bck_radius_large_time(log_tau, d, order: int = PAPER_LARGE_TIME_ORDER):
             f"log_tau must be > 1 for the large-time series, got {a[bad].flat[0] if a.ndim else a[()]}"
         )
     d = check_dimension(d)
-    a, d = np.broadcast_arrays(a, d)
+    a, d = broadcast(a, d, names="the times and d")
     s = 0.5 * d
     with np.errstate(over="ignore", invalid="ignore"):
         fin = np.isfinite(a)
@@ -210,7 +211,7 @@ def bck_radius_short_time(tau, d, order: int = 1):
     order = _check_order(order, 1, 12)
     tau = check_nonnegative(tau, "tau")
     d = check_dimension(d)
-    tau, d = np.broadcast_arrays(tau, d)
+    tau, d = broadcast(tau, d, names="tau and d")
     s = 0.5 * d
     with np.errstate(over="ignore", invalid="ignore"):
         q = ((s + 1.0) * tau) ** (1.0 / (s + 1.0))

@@ -36,6 +36,7 @@ from scipy import special
 
 from . import _kernels
 from shockbase.checks import (
+    broadcast,
     check_dimension,
     check_nonnegative,
     check_not_nan,
@@ -123,7 +124,7 @@ def _g_scaled(y: np.ndarray, s: np.ndarray) -> np.ndarray:
 def _prepare_y(y, d):
     y = check_nonnegative(y, "y")
     d = check_dimension(d)
-    y, d = np.broadcast_arrays(y, d)
+    y, d = broadcast(y, d, names="y and d")
     return y, 0.5 * d
 
 
@@ -265,7 +266,7 @@ def bck_radius(tau, d):
     """
     tau = check_nonnegative(tau, "tau")
     d = check_dimension(d)
-    tau, d = np.broadcast_arrays(tau, d)
+    tau, d = broadcast(tau, d, names="tau and d")
     shape = tau.shape
     tf, sf = tau.ravel(), 0.5 * d.ravel()
     out = np.zeros(tf.shape)
@@ -302,7 +303,7 @@ def bck_radius_from_log_tau(log_tau, d):
     a = as_float(log_tau, "log_tau")
     check_not_nan(a, "log_tau")
     d = check_dimension(d)
-    a, d = np.broadcast_arrays(a, d)
+    a, d = broadcast(a, d, names="log_tau and d")
     shape = a.shape
     af, sf = a.ravel(), 0.5 * d.ravel()
     out = np.zeros(af.shape)

@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from shockbase.errors import InputError
-from shockbase.checks import check_nonnegative, check_positive, scalar_or_array
+from shockbase.checks import broadcast, check_nonnegative, check_positive, scalar_or_array
 
 __all__ = [
     "K_MAX",
@@ -77,7 +77,7 @@ def sticky_1d_collisions(t, a, v0):
     (int64 staircase; see module docstring for the exact-instant convention)."""
     t = check_nonnegative(t, "t", allow_inf=False)
     a, v0 = _av(a, v0)
-    t, a, v0 = np.broadcast_arrays(t, a, v0)
+    t, a, v0 = broadcast(t, a, v0, names="t, a and v0")
     x = 8.0 * t * v0 / a
     k = np.floor(0.5 * x / (1.0 + np.sqrt(1.0 + x)))
     big = k > K_MAX
