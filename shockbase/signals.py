@@ -22,7 +22,7 @@ import signal
 import sys
 import threading
 
-__all__ = ["Interrupted", "stop_on_signals", "received", "exit_status",
+__all__ = ["Interrupted", "stop_on_signals", "deferred", "received", "exit_status",
            "forward_to_children", "SIGNALS"]
 
 SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP")
@@ -40,6 +40,9 @@ class Interrupted(KeyboardInterrupt):
 
 
 def _handler(signum, frame):
+    if _state.get("defer") and _state["received"] is None:
+        _state["received"] = signum         # raised when the deferred block ends
+        return
     if _state["received"] is not None:
         if os.getpid() == _state["owner"]:
             name = signal.Signals(signum).name
@@ -51,7 +54,25 @@ def _handler(signum, frame):
                 os._exit(128 + signum)
         return          # a worker already stopping: the command decides
     _state["received"] = signum
+    _state["raised"] = True
     raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def deferred():
+    """Within the block (writing a result that is complete), a first signal is held and
+    raised as :class:`Interrupted` when the block ends, so that what is being written is
+    written whole; a second signal still ends the process at once."""
+    before = _state.get("defer", False)
+    _state["defer"] = True
+    try:
+        yield
+    finally:
+        _state["defer"] = before
+    if not before and _state["received"] is not None and _state["owner"] is not None \
+            and not _state.get("raised"):
+        _state["raised"] = True
+        raise Interrupted(_state["received"])
 
 
 def received() -> int | None:
@@ -93,7 +114,7 @@ def stop_on_signals():
         yield
         return
     old = {s: signal.getsignal(s) for s in SIGNALS}
-    _state.update(owner=os.getpid(), received=None)
+    _state.update(owner=os.getpid(), received=None, defer=False, raised=False)
     try:
         for s in SIGNALS:
             signal.signal(s, _handler)

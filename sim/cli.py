@@ -175,14 +175,16 @@ def _simulate(args) -> int:
         if partial is not None:
             if not isinstance(partial, EnsembleResult):
                 partial = EnsembleResult(scene, [partial])
-            path, note = save_result(partial, args.out)
+            with signals.deferred():        # written whole, then the signal
+                path, note = save_result(partial, args.out)
             got = (f"the {len(partial.t)} samples before it" if len(partial.t) else
                    "no sample was taken before it; the scene")
             where = (f"; wrote {got} ({len(partial.runs)} run(s)) to {path}" +
                      (f" ({note})" if note else ""))
         print(f"shock simulate: {' '.join(str(exc).split())}{where}", file=sys.stderr)
         return 2
-    path, note = save_result(result, args.out)
+    with signals.deferred():                # a complete result is written whole
+        path, note = save_result(result, args.out)
     status = result.status
     if not args.quiet or status != "complete":
         print(f"{status}: {len(result.runs)} run(s) of scene {scene.name!r} -> {path} "

@@ -201,7 +201,7 @@ def test_workers_and_sweep_points_are_counted(tmp_path, capsys):
 
 
 # ---- 3. signals -------------------------------------------------------------------------
-SLOW = 'name = "slow"\nbox = 60.0\nt_end = 3e4\nn_samples = 200\nseeds = [1]\n'
+SLOW = 'name = "slow"\nbox = 60.0\nt_end = 1e6\nn_samples = 400\nseeds = [1]\n'
 
 
 def _start(tmp_path, *extra):
@@ -249,6 +249,18 @@ def test_a_second_signal_ends_at_once():
                           timeout=60)
     assert proc.returncode == 128 + signal.SIGHUP and time.perf_counter() - t0 < 25
     assert "clean-up finished" not in proc.stdout and "stopping at once" in proc.stderr
+
+
+def test_a_signal_while_a_result_is_written_waits_for_the_write():
+    from shockbase import signals
+
+    with signals.stop_on_signals():
+        with pytest.raises(signals.Interrupted):
+            with signals.deferred():
+                os.kill(os.getpid(), signal.SIGTERM)
+                time.sleep(0.2)
+                written = True              # the block ran to its end
+        assert written and signals.exit_status() == 143
 
 
 def test_the_handler_turns_signals_into_interrupted():
