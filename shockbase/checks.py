@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["real", "integer", "choice", "boolean", "as_float", "check_not_nan",
+__all__ = ["real", "integer", "choice", "boolean", "as_float", "check_not_nan", "broadcast",
            "check_dimension", "check_nonnegative", "check_positive", "check_finite",
            "scalar_or_array", "as_1d", "positive_finite"]
 
@@ -89,11 +89,19 @@ def _first(bad: np.ndarray, a: np.ndarray):
 
 
 def as_float(x, name: str) -> np.ndarray:
+    """`x` as a float64 array; what cannot be one (a string, None, a ragged list) is an
+    InputError naming the argument."""
     try:
         a = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a real number or array of them, got {x!r}") from exc
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(f"{name} must be a real number or array of them, got "
+                         f"{_short_repr(x)}") from None
     return a
+
+
+def _short_repr(x) -> str:
+    text = repr(x)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def check_not_nan(a: np.ndarray, name: str) -> None:
@@ -166,3 +174,14 @@ def positive_finite(name, a) -> None:
         i = int(np.flatnonzero(bad)[0])
         raise InputError(f"{name} must be positive and finite; {name}[{i}] = {float(a[i])!r}"
                          + (f" ({int(bad.sum())} bad entries)" if bad.sum() > 1 else ""))
+
+
+def broadcast(*arrays, names="the arguments"):
+    """np.broadcast_arrays of `arrays`; shapes that do not broadcast are an InputError
+    naming `names` and the shapes."""
+    try:
+        return np.broadcast_arrays(*arrays)
+    except ValueError:
+        shapes = ", ".join(str(np.shape(a)) for a in arrays)
+        raise InputError(f"{names} must broadcast to one shape, got shapes {shapes}") \
+            from None
