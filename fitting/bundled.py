@@ -35,7 +35,7 @@ def bundled_datasets(root=None) -> list[Path]:
 
 def compare_bundled(out_dir="results/fit", quiet=False, models=DEFAULT_MODELS, d=None,
                     window=None, figure=True, root=None, stream=None,
-                    force=False) -> list[dict]:
+                    force=False, slope_width=None) -> list[dict]:
     """Run :func:`compare_models` on every bundled dataset, write CSV/JSON/figures into
     ``out_dir`` and return one summary dict per curve (label, best model, AIC, ...).
 
@@ -60,7 +60,7 @@ def compare_bundled(out_dir="results/fit", quiet=False, models=DEFAULT_MODELS, d
             label = curve.label
             comp = compare_models(curve.t, curve.R, curve.sigma, models=models,
                                   window=window, d=dd, lam=meta.get("lam"), label=label,
-                                  meta=meta)
+                                  meta=meta, slope_width=slope_width)
             stem = unique_stem(label, used)
             comp.check_target(out_dir, stem, force=force)
             done.append((path, curve, comp, stem))

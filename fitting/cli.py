@@ -16,8 +16,10 @@ def register(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "fit", help="fit BCK and power laws to a curve R(t) and compare them",
         description="Fit several growth laws to R(t) on one window; print chi2_red, AIC, "
-        "BIC, parameters with errors and correlations, the local slope; write CSV, JSON "
-        "and a figure (PNG, PDF). Models: " + ", ".join(MODELS) + ".")
+        "BIC, parameters with errors and correlations, warnings on parameters the data do "
+        "not determine, a goodness-of-fit verdict ('no model fits this window' when every "
+        "model leaves systematic residuals), BCK against t^{1/3} on the best proposed "
+        "window, the local slope; write CSV, JSON and a figure (PNG, PDF). Models: " + ", ".join(MODELS) + ".")
     p.add_argument("data", nargs="*", help="CSV file(s): project format (t,R[,sigma_R]) or "
                    "a WebPlotDigitizer export")
     p.add_argument("--bundled", action="store_true", help="run every bundled dataset")
@@ -30,6 +32,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--lam", type=float, default=None, help="Lambda for the ambient model")
     p.add_argument("--space", choices=("log", "linear"), default="log",
                    help="fit ln R (default) or R")
+    p.add_argument("--slope-width", type=float, default=None, metavar="DECADES",
+                   help="width of the local-slope windows in decades of t (default: 0.3, "
+                   "widened for a sparse curve so that a window holds 5 points)")
     p.add_argument("--dataset", default=None,
                    help="which dataset of a multi-dataset WebPlotDigitizer file")
     p.add_argument("--no-figure", action="store_true", help="skip the PNG/PDF figure")
@@ -58,7 +63,8 @@ def run_fit(args) -> int:
             raise InputError("give data files or --bundled, not both")
         models = args.models or ",".join(DEFAULT_MODELS)
         compare_bundled(args.out, quiet=args.quiet, models=models, d=args.d,
-                        window=args.window, figure=not args.no_figure, force=args.force)
+                        window=args.window, figure=not args.no_figure, force=args.force,
+                        slope_width=args.slope_width)
         return 0
     if not args.data:
         raise InputError("give a DATA.csv or --bundled")
@@ -79,7 +85,8 @@ def run_fit(args) -> int:
         lam = args.lam if args.lam is not None else curve.meta.get("lam")
         comp = compare_models(curve.t, curve.R, curve.sigma, models=models,
                               window=args.window, d=d, space=args.space, lam=lam,
-                              label=curve.label, meta=curve.meta)
+                              label=curve.label, meta=curve.meta,
+                              slope_width=args.slope_width)
         stem = unique_stem(curve.label, used)
         comp.check_target(args.out, stem, force=args.force)
         done.append((comp, stem))

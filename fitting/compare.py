@@ -35,9 +35,11 @@ from shockbase.files import slug as _slug
 
 from ._validate import check_curve, parse_window
 from .models import MODELS, make_model
+from .gof import GoodnessOfFit, goodness_of_fit, identification
 from .slope import LocalSlope, Window, local_slope, propose_windows
 
-__all__ = ["ModelFit", "Comparison", "fit_model", "compare_models", "FitError"]
+__all__ = ["ModelFit", "Comparison", "Verdict", "HeadToHead", "fit_model", "compare_models",
+           "realisations_of", "FitError"]
 
 
 class FitError(ShockError, RuntimeError):
@@ -53,9 +55,28 @@ class FitWarning(UserWarning):
 class ModelFit:
     """One model fitted to one window of one curve.
 
-    ``params`` maps name -> (value, stderr); stderr is nan when the covariance could not be
-    estimated and 0 for fixed parameters (listed in ``fixed``).  ``correl`` maps
-    (name1, name2) -> correlation coefficient for varying parameters.
+    Fields (t and R in the curve's units; the fitting space is ln R or R):
+
+    * ``name``, ``formula``: registry name and the law as text;
+    * ``params``: name -> (value, stderr) in the units of the law (R0 and A in R's unit,
+      t0, tc in t's unit, exponents dimensionless); stderr is nan when the covariance
+      could not be estimated and 0 for fixed parameters (listed in ``fixed``);
+    * ``correl``: (name1, name2) -> correlation coefficient of varying parameters;
+    * ``ndata``, ``nvarys``: points in the window and varying parameters k (``dof`` =
+      ndata - k); ``chisqr``, ``redchi``: chi^2 and chi^2/dof in the fitting space;
+      ``aic``, ``bic`` and, within a :class:`Comparison`, ``delta_aic``, ``delta_bic``,
+      ``akaike_weight`` (conventions in the module docstring);
+    * ``success``, ``message``: the minimiser's report;
+    * ``t``, ``R``, ``best_fit``: the window's points and the fitted R there;
+      ``residual``: data - model in the fitting space; ``norm_residual``: residual/sigma
+      (or / the rms scatter when unweighted);
+    * ``space``: "log" or "linear"; ``warnings``: what the minimiser, the model or the
+      checks reported (one line each);
+    * ``unidentified``: why the parameters are not determined by the data (empty when
+      they are; :func:`fitting.gof.identification`), also named in ``warnings``;
+    * ``gof``: :class:`fitting.gof.GoodnessOfFit` (runs test, chi^2 test, ``fits``);
+    * ``model``, ``lmfit_result``, ``lam``: the lmfit Model, its result, and Lambda per
+      point for the ambient model.
     """
 
     name: str
@@ -78,6 +99,8 @@ class ModelFit:
     norm_residual: np.ndarray = field(repr=False)   # residual / sigma (or / noise estimate)
     space: str = "log"
     warnings: list[str] = field(default_factory=list)
+    unidentified: list[str] = field(default_factory=list)
+    gof: GoodnessOfFit | None = None
     delta_aic: float = float("nan")
     delta_bic: float = float("nan")
     akaike_weight: float = float("nan")
@@ -88,6 +111,16 @@ class ModelFit:
     @property
     def dof(self) -> int:
         return self.ndata - self.nvarys
+
+    @property
+    def identified(self) -> bool:
+        """True when the data determine every varying parameter (``unidentified`` empty)."""
+        return not self.unidentified
+
+    @property
+    def fits(self) -> bool:
+        """True when no goodness-of-fit test rejects the model on its window."""
+        return self.gof is None or self.gof.fits
 
     def value(self, name):
         return self.params[name][0]
@@ -117,6 +150,8 @@ class ModelFit:
         return {
             "name": self.name, "formula": self.formula, "space": self.space,
             "success": self.success, "message": self.message, "warnings": self.warnings,
+            "identified": self.identified, "unidentified": self.unidentified,
+            "goodness_of_fit": None if self.gof is None else self.gof.to_dict(),
             "ndata": self.ndata, "nvarys": self.nvarys, "dof": self.dof,
             "chisqr": f(self.chisqr), "redchi": f(self.redchi), "aic": f(self.aic),
             "bic": f(self.bic), "delta_aic": f(self.delta_aic),
@@ -139,9 +174,11 @@ def _information(chisqr, n, k, known_sigma):
 
 
 def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
-              _checked=False):
+              _checked=False, test_chi2=None):
     """Fit one model (registry name or a Model from :func:`fitting.make_model`) to the points
-    of (t, R, sigma) inside ``window``; returns a :class:`ModelFit`.
+    of (t, R, sigma) inside ``window``; returns a :class:`ModelFit` with its goodness of
+    fit and identification (:mod:`fitting.gof`).  ``test_chi2`` (default: sigma given)
+    says whether sigma holds real errors, so that chi^2 itself is tested.
 
     Raises ValueError for bad input, an unknown model, or a window holding no more points
     than the model has free parameters; FitError if the minimiser itself fails.
@@ -220,12 +257,10 @@ def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
             rho = (res.params[a].correl or {}).get(b)
             if rho is not None:
                 correl[(a, b)] = float(rho)
-    for pname in free:
-        p = res.params[pname]
-        tol = 1e-6 * max(1e-3, abs(p.value))
-        if (np.isfinite(p.min) and p.value - p.min <= tol) or \
-                (np.isfinite(p.max) and p.max - p.value <= tol):
-            notes.append(f"parameter {pname} is at its bound")
+    unident = identification({p: out[p] for p in free}, correl,
+                             {p: (res.params[p].min, res.params[p].max) for p in free})
+    if unident:
+        notes.append("unidentified parameters: " + "; ".join(unident))
     n, k = tw.size, res.nvarys
     chisqr = float(res.chisqr)
     aic, bic = _information(chisqr, n, k, sw is not None)
@@ -237,20 +272,174 @@ def fit_model(model, t, R, sigma=None, window=None, d=2, space="log", lam=None,
         scale = math.sqrt(chisqr / max(n - k, 1))
         norm = resid / scale if scale > 0 else resid
     best_R = np.exp(best) if space == "log" else best
+    gof = goodness_of_fit(resid, chisqr, n - k,
+                          sw is not None if test_chi2 is None else bool(test_chi2))
     return ModelFit(
         name=name, formula=model.formula, params=out, fixed=tuple(fixed), correl=correl,
         ndata=n, nvarys=k, chisqr=chisqr, redchi=chisqr / max(n - k, 1), aic=aic, bic=bic,
         success=bool(res.success), message=str(res.message), t=tw, R=Rw, best_fit=best_R,
         residual=resid, norm_residual=np.asarray(norm, float), space=space, warnings=notes,
-        model=model, lmfit_result=res, lam=lam_w)
+        unidentified=unident, gof=gof, model=model, lmfit_result=res, lam=lam_w)
+
+
+PARSIMONY_DAIC = 2.0   # models within this AIC difference are not told apart (Burnham-Anderson)
+MIN_REALISATIONS = 5   # fewer realisations make sigma_R itself too uncertain to test chi^2
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """What a comparison concludes on its window.
+
+    Fields: ``preferred`` the model named (None when no model fits the window);
+    ``fitting`` the names of the models whose residuals pass the goodness-of-fit tests;
+    ``lowest_aic`` the model of lowest AIC (:attr:`Comparison.best`, fitting or not);
+    ``text`` the one-line verdict printed on the terminal.
+
+    Rule: among the models that fit, the lowest AIC; of those within
+    ``PARSIMONY_DAIC`` (2) of it, the one with fewest parameters (AIC does not tell
+    them apart).  When no model fits, no winner is named and the text points to the
+    proposed windows."""
+
+    preferred: str | None
+    fitting: tuple[str, ...]
+    lowest_aic: str
+    text: str
+
+    def to_dict(self):
+        return {"preferred": self.preferred, "fitting": list(self.fitting),
+                "lowest_aic": self.lowest_aic, "text": self.text}
+
+
+@dataclass(frozen=True)
+class HeadToHead:
+    """BCK against the radial-momentum law A t^{1/(d+1)} (t^{1/3} in 2D) on one window.
+
+    Fields: ``t_min``, ``t_max`` the window (t's unit) and ``window`` its label (a
+    proposed window's, :func:`fitting.propose_windows`); ``n`` points in it;
+    ``power_model`` the registry name of the power law ("power13" in 2D, else
+    "momentum"); ``delta_aic`` = AIC(BCK) - AIC(power law), negative favours BCK;
+    ``preferred`` "bck", the power law's name, or None (undecided: |delta_aic| < 2, or
+    the lower AIC belongs to a model whose residuals are systematic); ``bck``, ``power``
+    the two :class:`ModelFit`; ``text`` the line
+    "BCK vs t^{1/3} on [a, b]: ΔAIC = ..., preferred: ..."."""
+
+    t_min: float
+    t_max: float
+    window: str
+    n: int
+    power_model: str
+    delta_aic: float
+    preferred: str | None
+    bck: ModelFit = field(repr=False)
+    power: ModelFit = field(repr=False)
+    text: str = ""
+
+    def to_dict(self):
+        return {"t_min": self.t_min, "t_max": self.t_max, "window": self.window,
+                "n": self.n, "power_model": self.power_model,
+                "delta_aic": self.delta_aic, "preferred": self.preferred,
+                "bck_fits": self.bck.fits, "power_fits": self.power.fits,
+                "bck_identified": self.bck.identified,
+                "power_identified": self.power.identified, "text": self.text}
+
+
+def _power_label(d):
+    return "t^{1/3}" if d == 2 else f"t^{{1/{d + 1:g}}}"
+
+
+def _verdict(fits, windows) -> Verdict:
+    lowest = min(fits, key=lambda f: f.aic)
+    ok = [f for f in fits if f.fits and math.isfinite(f.aic)]
+    if not ok:
+        # a window holding the whole fit window would not fit either
+        lo, hi = min(f.t[0] for f in fits), max(f.t[-1] for f in fits)
+        others = [w for w in windows if not (w.t_min <= lo and w.t_max >= hi)]
+        where = ("try the proposed windows " + "; ".join(f"{w.label} {w.spec}" for w in others)
+                 + " (--window T_MIN:T_MAX)") if others else \
+            "no shorter window was found where one power law fits: the curve may need " \
+            "another model (e.g. crossover)"
+        return Verdict(None, (), lowest.name,
+                       "no model fits this window (the residuals of every model are "
+                       f"systematic); {where}")
+    amin = min(f.aic for f in ok)
+    near = [f for f in ok if f.aic - amin <= PARSIMONY_DAIC]
+    chosen = min(near, key=lambda f: (f.nvarys, f.aic))
+    best_ok = min(ok, key=lambda f: f.aic)
+    if chosen is best_ok:
+        rest = sorted((f for f in ok if f is not chosen), key=lambda f: f.aic)
+        why = "lowest AIC of the models that fit" + (
+            f"; next {rest[0].name} at ΔAIC = {rest[0].aic - amin:.1f}" if rest else "")
+    else:
+        why = (f"fewer parameters than {best_ok.name}, which is only "
+               f"ΔAIC = {chosen.aic - amin:.1f} lower: not told apart")
+    text = f"{chosen.name} preferred by AIC among the models that fit ({why})"
+    bad = [f.name for f in fits if not f.fits]
+    if bad:
+        text += f"; {', '.join(bad)} {'does' if len(bad) == 1 else 'do'} not fit"
+    if not chosen.identified:
+        text += f"; WARNING: {chosen.name}'s parameters are not identified"
+    return Verdict(chosen.name, tuple(f.name for f in ok), lowest.name, text)
+
+
+def _head_to_head(t, R, sigma, windows, d, space, test_chi2) -> HeadToHead | None:
+    """BCK and the momentum law on every proposed window; the widest window where at
+    least one of them fits is the one reported (where neither fits anywhere: the
+    power-law window, else the widest)."""
+    pname = "power13" if d == 2 else "momentum"
+    found = []
+    for w in windows:
+        try:
+            # side fits: what they report stays in their ModelFit, not re-issued
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", FitWarning)
+                b = fit_model("bck", t, R, sigma, window=(w.t_min, w.t_max), d=d,
+                              space=space, _checked=True, test_chi2=test_chi2)
+                p = fit_model(pname, t, R, sigma, window=(w.t_min, w.t_max), d=d,
+                              space=space, _checked=True, test_chi2=test_chi2)
+        except (ShockError, ValueError):      # a window too short for BCK's 2 parameters
+            continue
+        if b.ndata < 5:
+            continue
+        found.append((b.fits or p.fits, w.label == "power-law", math.log(w.t_max / w.t_min),
+                      w, b, p))
+    if not found:
+        return None
+    if any(x[0] for x in found):
+        _, _, _, w, b, p = max(found, key=lambda x: (x[0], x[2]))
+    else:
+        _, _, _, w, b, p = max(found, key=lambda x: (x[1], x[2]))
+    dA = b.aic - p.aic
+    label = _power_label(d)
+    winner, loser = (b, p) if dA < 0 else (p, b)
+    if not (b.fits or p.fits):
+        preferred, why = None, "neither fits: the residuals of both are systematic"
+    elif abs(dA) < PARSIMONY_DAIC:
+        preferred, why = None, f"undecided (|ΔAIC| < {PARSIMONY_DAIC:g})"
+    elif not winner.fits:
+        preferred, why = None, (f"undecided: {winner.name} has the lower AIC but "
+                                "systematic residuals")
+    else:
+        preferred, why = winner.name, winner.name
+        if not loser.fits:
+            why += f" ({loser.name} does not fit)"
+    if not b.identified:
+        why += "; BCK's parameters are not identified here"
+    text = (f"BCK vs {label} on [{w.t_min:.4g}, {w.t_max:.4g}] ({w.label} window, "
+            f"{b.ndata} points): ΔAIC = AIC(BCK) - AIC({label}) = {dA:+.1f}, "
+            f"preferred: {why}")
+    return HeadToHead(w.t_min, w.t_max, w.label, b.ndata, pname, float(dA), preferred,
+                      b, p, text)
 
 
 class Comparison(list):
     """Results of :func:`compare_models`: a list of :class:`ModelFit` (one per model, in
     the order asked), also indexable by model name, with the data and the writers."""
 
-    def __init__(self, fits, t, R, sigma, window, d, space, slope, windows, label="", meta=None):
+    def __init__(self, fits, t, R, sigma, window, d, space, slope, windows, label="", meta=None,
+                 head_to_head=None, caveats=()):
         super().__init__(fits)
+        self.head_to_head: HeadToHead | None = head_to_head
+        self.caveats: list[str] = list(caveats)
         self.fits = list(fits)
         self.t, self.R, self.sigma = t, R, sigma
         self.window = window
@@ -287,8 +476,13 @@ class Comparison(list):
 
     @property
     def best(self) -> ModelFit:
-        """The model with the lowest AIC."""
+        """The model with the lowest AIC (whether or not it fits: see :attr:`verdict`)."""
         return min(self.fits, key=lambda f: f.aic)
+
+    @property
+    def verdict(self) -> Verdict:
+        """The model the data prefer, or none when no model fits (:class:`Verdict`)."""
+        return _verdict(self.fits, self.proposed_windows)
 
     # ------------------------------------------------------------------ output
     def table(self) -> str:
@@ -314,17 +508,25 @@ class Comparison(list):
             if f.correl:
                 extra.append("correlations " + ", ".join(
                     f"{a}/{b} {r:+.3f}" for (a, b), r in f.correl.items()))
-            extra += f.warnings
+            extra += [("WARNING " + w) if w.startswith("unidentified") else w
+                      for w in f.warnings]
             if not f.success:
                 extra.append(f"minimiser: {f.message}")
-            if extra:
-                lines.append(f"  {f.name}: " + "; ".join(extra))
-        lines.append(f"  preferred by AIC: {self.best.name}")
-        if self.local_slope.slope.size:
-            ls = self.local_slope
-            lines.append("  local slope d ln R/d ln t: " + ", ".join(
+            if f.gof is not None:
+                extra.append(("fits: " if f.fits else "does not fit, ") + f.gof.reason)
+            lines += [f"  {f.name}: {e}" for e in extra]
+        lines += [f"  caveat: {c}" for c in self.caveats]
+        lines.append(f"  verdict: {self.verdict.text}")
+        if self.head_to_head is not None:
+            lines.append(f"  {self.head_to_head.text}")
+        ls = self.local_slope
+        if ls.slope.size:
+            lines.append(f"  local slope d ln R/d ln t ({ls.width:.2g}-decade windows"
+                         + (f"; {ls.note}" if ls.note else "") + "): " + ", ".join(
                 f"{tt:.3g}: {s:.3f}+-{e:.3f}" for tt, s, e in
                 zip(ls.t[::2], ls.slope[::2], ls.err[::2])))
+        else:
+            lines.append(f"  local slope d ln R/d ln t: not computed ({ls.note})")
         if self.proposed_windows:
             lines.append("  proposed windows: " + "; ".join(
                 f"{w.label} {w.spec}" for w in self.proposed_windows))
@@ -334,7 +536,9 @@ class Comparison(list):
         """A small JSON-able summary (no per-point arrays)."""
         return {
             "label": self.label, "n": int(self.t.size), "window": list(self.window),
-            "d": self.d, "best": self.best.name,
+            "d": self.d, "best": self.best.name, "verdict": self.verdict.to_dict(),
+            "head_to_head": None if self.head_to_head is None else
+            self.head_to_head.to_dict(), "caveats": self.caveats,
             "models": {f.name: {"aic": f.aic, "bic": f.bic, "redchi": f.redchi,
                                 "delta_aic": f.delta_aic,
                                 "params": {k: list(v) for k, v in f.params.items()}}
@@ -349,6 +553,10 @@ class Comparison(list):
             "data": {"t": self.t.tolist(), "R": self.R.tolist(),
                      "sigma_R": None if self.sigma is None else self.sigma.tolist()},
             "best_by_aic": self.best.name,
+            "verdict": self.verdict.to_dict(),
+            "head_to_head": None if self.head_to_head is None else
+            self.head_to_head.to_dict(),
+            "caveats": self.caveats,
             "models": [f.to_dict() for f in self.fits],
             "local_slope": self.local_slope.to_dict(),
             "proposed_windows": [w.to_dict() for w in self.proposed_windows],
@@ -440,8 +648,21 @@ def _fmt_param(k, v, e, fixed):
     return f"{k}={v:.4g}+-{e:.2g}"
 
 
+def realisations_of(meta) -> int | None:
+    """The number of realisations a curve's sigma_R rests on, from its sidecar
+    (``method.realisations``, as ``shock export`` writes it, or ``realisations``);
+    None when the sidecar does not say."""
+    meta = meta or {}
+    n = (meta.get("method") or {}).get("realisations", meta.get("realisations"))
+    try:
+        return None if n is None else int(n)
+    except (TypeError, ValueError):
+        return None
+
+
 def compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=None, d=2,
-                   space="log", lam=None, label="", meta=None, slope_width=0.3):
+                   space="log", lam=None, label="", meta=None, slope_width=None,
+                   realisations=None, head_to_head=True):
     """Fit several models to the same curve and window and compare them.
 
     Parameters
@@ -454,9 +675,18 @@ def compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=
     d : dimension (BCK's exponent d/2, the exponents 1/(d+1) and 2/(d+2)).
     space : "log" (fit ln R, default) or "linear".
     lam : Lambda for the ``ambient`` model.
+    label, meta : the curve's name and sidecar metadata (units, source, ...).
+    slope_width : width of the local-slope windows in decades; None (default) adapts it
+        to the sampling (:func:`fitting.local_slope`).
+    realisations : how many realisations sigma is the standard error of (default: from
+        ``meta``, see :func:`realisations_of`); with fewer than 5 a caveat is added and
+        chi^2 is not tested (sigma is itself too uncertain).
+    head_to_head : also fit BCK against t^{1/(d+1)} on the proposed windows
+        (:class:`HeadToHead`).
 
     Returns a :class:`Comparison` (a sequence of :class:`ModelFit` with ``.name``, ``.aic``,
-    ``.bic``, ``.redchi``, ``.params`` name -> (value, stderr), ...).
+    ``.bic``, ``.redchi``, ``.params`` name -> (value, stderr), ``.gof``,
+    ``.unidentified``, ...) with its :attr:`Comparison.verdict`.
     """
     t, R, sigma = check_curve(t, R, sigma)
     if isinstance(models, str):
@@ -472,8 +702,19 @@ def compare_models(t, R, sigma=None, models=("bck", "power13", "power"), window=
         pl = [w for w in windows if w.label == "power-law"]
         window = (pl[0].t_min, pl[0].t_max) if pl else None
     lo, hi = parse_window(window)
+    n_real = realisations if realisations is not None else realisations_of(meta)
+    caveats = []
+    test_chi2 = sigma is not None
+    if sigma is not None and n_real is not None and n_real < MIN_REALISATIONS:
+        test_chi2 = False
+        caveats.append(
+            f"sigma_R is the standard error of {n_real} realisation"
+            f"{'s' if n_real != 1 else ''} (< {MIN_REALISATIONS}): each sigma is itself "
+            f"uncertain by about {1 / math.sqrt(2 * max(n_real - 1, 1)):.0%}, so the "
+            "weights, chi2 and the parameter errors are rough; chi2 is not tested")
     fits = [fit_model(m, t, R, sigma, window=(lo, hi), d=d, space=space, lam=lam,
-                      _checked=True) for m in models]
+                      _checked=True, test_chi2=test_chi2) for m in models]
     slope = local_slope(t, R, sigma, width=slope_width)
+    h2h = _head_to_head(t, R, sigma, windows, d, space, test_chi2) if head_to_head else None
     return Comparison(fits, t, R, sigma, (lo, hi), d, space, slope, windows, label=label,
-                      meta=meta)
+                      meta=meta, head_to_head=h2h, caveats=caveats)

@@ -124,6 +124,9 @@ def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
     if ls.slope.size:
         ax.errorbar(ls.t, ls.slope, yerr=ls.err, fmt="o", ms=3, color="k", capsize=2,
                     elinewidth=0.8, label="data", zorder=3)
+    else:       # an empty panel says why
+        ax.text(0.5, 0.5, "local slope of the data not computed:\n" + ls.note,
+                transform=ax.transAxes, ha="center", va="center", fontsize=6, wrap=True)
     tt = np.logspace(np.log10(comp.t[0]), np.log10(comp.t[-1]), 200)
     for i, f in enumerate(comp.fits):
         try:

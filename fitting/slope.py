@@ -13,25 +13,31 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-__all__ = ["LocalSlope", "local_slope", "log_noise", "Window", "propose_windows"]
+__all__ = ["LocalSlope", "local_slope", "auto_width", "log_noise", "Window",
+           "propose_windows"]
 
 LN10 = np.log(10.0)
 
 
 @dataclass(frozen=True)
 class LocalSlope:
-    """Local slope estimates: centre times ``t``, ``slope`` and its 1-sigma ``err``,
-    ``n`` points per estimate, window ``width`` in decades."""
+    """Local slope estimates.
+
+    Fields: ``t`` centre times (the curve's unit); ``slope`` d ln R / d ln t there
+    (dimensionless) and its 1-sigma ``err``; ``n`` points per estimate; ``width`` the
+    window width in decades of t; ``note`` why the width was widened, why windows were
+    skipped, or why no estimate could be made ("" when nothing needs saying)."""
 
     t: np.ndarray
     slope: np.ndarray
     err: np.ndarray
     n: np.ndarray
     width: float
+    note: str = ""
 
     def to_dict(self):
         return {"t": self.t.tolist(), "slope": self.slope.tolist(), "err": self.err.tolist(),
-                "n": self.n.tolist(), "width_decades": self.width}
+                "n": self.n.tolist(), "width_decades": self.width, "note": self.note}
 
 
 def log_noise(t, R):
@@ -59,7 +65,24 @@ def _line(x, y, w):
     return ym - b * xm, b, 1.0 / np.sqrt(sxx)
 
 
-def local_slope(t, R, sigma=None, width=0.3, min_points=5):
+DEFAULT_WIDTH = 0.3   # decades: narrow enough to see BCK's slope fall, wide enough to average
+
+
+def auto_width(t, min_points=5, default=DEFAULT_WIDTH):
+    """The local-slope width (decades) for times ``t``: ``default`` when the curve is
+    dense enough, else wide enough that a window holds about ``min_points`` points at the
+    curve's mean density in ln t (rounded up to 0.05 decade), at most the whole span."""
+    x = np.log10(np.asarray(t, float))
+    span = float(x[-1] - x[0]) if x.size else 0.0
+    if x.size < 2 or span <= 0:
+        return default
+    need = min_points * span / (x.size - 1)
+    if need <= default:
+        return default
+    return float(min(np.ceil(need / 0.05 - 1e-9) * 0.05, span))
+
+
+def local_slope(t, R, sigma=None, width=None, min_points=5):
     """Local slope d ln R / d ln t with 1-sigma errors.
 
     Parameters
@@ -67,10 +90,32 @@ def local_slope(t, R, sigma=None, width=0.3, min_points=5):
     t, R, sigma : arrays (validated by the caller); sigma is the error of R.  Without sigma
         the scatter of ln R is estimated from the data (:func:`log_noise`).
     width : window width in decades of t; estimates are made every width/2 decades.
+        None (default): 0.3 decades, widened for a sparse curve (:func:`auto_width`).
     min_points : windows holding fewer points are skipped.
+
+    ``LocalSlope.note`` says why the width was widened, how many windows were skipped,
+    or why no estimate could be made.
     """
     t, R = np.asarray(t, float), np.asarray(R, float)
+    notes = []
+    if width is None:
+        width = auto_width(t, min_points)
+        if width > DEFAULT_WIDTH:
+            notes.append(f"widened from {DEFAULT_WIDTH:g} to {width:g} decades so that a "
+                         f"window holds about {min_points} of the {t.size} points")
+    else:
+        width = float(width)
+        if not (np.isfinite(width) and width > 0):
+            from shockbase.errors import InputError
+
+            raise InputError(f"the local-slope width must be a positive number of decades, "
+                             f"got {width!r}")
     x, y = np.log(t), np.log(R)
+    e = np.array([])
+    if x.size < min_points:
+        return LocalSlope(e, e, e, e.astype(int), width,
+                          f"the curve has {x.size} points; a local slope needs "
+                          f"{min_points} in a window")
     if sigma is None:
         s = log_noise(t, R)
         s = s if np.isfinite(s) and s > 0 else 1.0
@@ -79,14 +124,15 @@ def local_slope(t, R, sigma=None, width=0.3, min_points=5):
         sl = np.asarray(sigma, float) / R
     w = 1.0 / sl**2
     h = 0.5 * width * LN10
-    if x.size == 0 or x[-1] - x[0] < 1e-12:
-        e = np.array([])
-        return LocalSlope(e, e, e, e.astype(int), width)
+    if x[-1] - x[0] < 1e-12:
+        return LocalSlope(e, e, e, e.astype(int), width, "all points at one time")
     centres = np.arange(x[0] + h, x[-1] - h + 1e-9, h) if x[-1] - x[0] > 2 * h else \
         np.array([0.5 * (x[0] + x[-1])])
     out_t, out_s, out_e, out_n = [], [], [], []
+    most = 0
     for c in centres:
         m = np.abs(x - c) <= h + 1e-12
+        most = max(most, int(m.sum()))
         if m.sum() < min_points or np.ptp(x[m]) == 0:
             continue
         _, b, eb = _line(x[m], y[m], w[m])
@@ -94,8 +140,16 @@ def local_slope(t, R, sigma=None, width=0.3, min_points=5):
         out_s.append(b)
         out_e.append(eb)
         out_n.append(int(m.sum()))
+    skipped = centres.size - len(out_t)
+    if not out_t:
+        notes.append(f"no {width:g}-decade window holds {min_points} points (at most "
+                     f"{most}); widen it (slope_width, shock fit --slope-width) or leave "
+                     "it automatic")
+    elif skipped:
+        notes.append(f"{skipped} of {centres.size} windows held fewer than {min_points} "
+                     "points and were skipped")
     return LocalSlope(np.array(out_t), np.array(out_s), np.array(out_e),
-                      np.array(out_n, dtype=int), width)
+                      np.array(out_n, dtype=int), width, "; ".join(notes))
 
 
 @dataclass(frozen=True)
