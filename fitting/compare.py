@@ -319,7 +319,8 @@ class HeadToHead:
     ``power_model`` the registry name of the power law ("power13" in 2D, else
     "momentum"); ``delta_aic`` = AIC(BCK) - AIC(power law), negative favours BCK;
     ``preferred`` "bck", the power law's name, or None (undecided: |delta_aic| < 2, or
-    the lower AIC belongs to a model whose residuals are systematic); ``bck``, ``power``
+    the lower AIC belongs to a model whose residuals are systematic or whose parameters
+    are not identified); ``bck``, ``power``
     the two :class:`ModelFit`; ``text`` the line
     "BCK vs t^{1/3} on [a, b]: ΔAIC = ..., preferred: ..."."""
 
@@ -383,8 +384,8 @@ def _verdict(fits, windows) -> Verdict:
 
 def _head_to_head(t, R, sigma, windows, d, space, test_chi2) -> HeadToHead | None:
     """BCK and the momentum law on every proposed window; the widest window where at
-    least one of them fits is the one reported (where neither fits anywhere: the
-    power-law window, else the widest)."""
+    least one of them fits with identified parameters is the one reported (where there
+    is none: the power-law window, else the widest)."""
     pname = "power13" if d == 2 else "momentum"
     found = []
     for w in windows:
@@ -400,7 +401,8 @@ def _head_to_head(t, R, sigma, windows, d, space, test_chi2) -> HeadToHead | Non
             continue
         if b.ndata < 5:
             continue
-        found.append((b.fits or p.fits, w.label == "power-law", math.log(w.t_max / w.t_min),
+        found.append(((b.fits and b.identified) or (p.fits and p.identified),
+                      w.label == "power-law", math.log(w.t_max / w.t_min),
                       w, b, p))
     if not found:
         return None
@@ -418,11 +420,15 @@ def _head_to_head(t, R, sigma, windows, d, space, test_chi2) -> HeadToHead | Non
     elif not winner.fits:
         preferred, why = None, (f"undecided: {winner.name} has the lower AIC but "
                                 "systematic residuals")
+    elif not winner.identified:
+        preferred, why = None, (f"undecided: {winner.name} has the lower AIC but its "
+                                "parameters are not identified (it stands in for another "
+                                "law here)")
     else:
         preferred, why = winner.name, winner.name
         if not loser.fits:
             why += f" ({loser.name} does not fit)"
-    if not b.identified:
+    if not b.identified and preferred is not None:
         why += "; BCK's parameters are not identified here"
     text = (f"BCK vs {label} on [{w.t_min:.4g}, {w.t_max:.4g}] ({w.label} window, "
             f"{b.ndata} points): ΔAIC = AIC(BCK) - AIC({label}) = {dA:+.1f}, "

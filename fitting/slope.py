@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
+from .gof import runs_test
+
 __all__ = ["LocalSlope", "local_slope", "auto_width", "log_noise", "Window",
            "propose_windows"]
 
@@ -172,7 +174,8 @@ class Window:
 
 def _power_chi2(x, y, w):
     a, b, _ = _line(x, y, w)
-    return float(np.sum(w * (y - a - b * x) ** 2)), b
+    resid = y - a - b * x
+    return float(np.sum(w * resid ** 2)), b, resid
 
 
 def propose_windows(t, R, sigma=None, n_edges=16, min_points=6, min_decades=0.3,
@@ -182,7 +185,8 @@ def propose_windows(t, R, sigma=None, n_edges=16, min_points=6, min_decades=0.3,
     * ``all``: the whole curve;
     * ``power-law``: the widest window (in decades, edges on a log grid snapped to data
       points) over which a single free power law is statistically acceptable
-      (chi-square p-value > ``p_accept``; sigma from the data or estimated);
+      (chi-square p-value > ``p_accept``, sigma from the data or estimated, and the runs
+      test of its residuals p > ``p_accept``: :mod:`fitting.gof`);
     * ``early`` / ``late``: if the widest power-law window leaves out at least
       ``min_decades`` decades on either side, the ranges before and after it.
     """
@@ -205,10 +209,13 @@ def propose_windows(t, R, sigma=None, n_edges=16, min_points=6, min_decades=0.3,
             n = hi - lo + 1
             if n < min_points:
                 continue
-            chi2, b = _power_chi2(x[lo:hi + 1], y[lo:hi + 1], w[lo:hi + 1])
-            p = stats.chi2.sf(chi2, n - 2)
             span = x[hi] - x[lo]
-            if p > p_accept and (best is None or span > best[0]):
+            if best is not None and span <= best[0]:
+                continue
+            chi2, b, resid = _power_chi2(x[lo:hi + 1], y[lo:hi + 1], w[lo:hi + 1])
+            p = stats.chi2.sf(chi2, n - 2)
+            # the verdict's own test too, so that a proposed window is one it accepts
+            if p > p_accept and runs_test(resid).p > p_accept:
                 best = (span, lo, hi, b, p)
     if best is None:
         return out
