@@ -18,8 +18,12 @@ __all__ = ["Collapse", "collapse_curves", "crossover_time", "crossover_exponent"
 
 @dataclass
 class Collapse:
-    """``fit`` (a ModelFit of the ambient model on all points), per-curve scaled data
-    ``x = t Lambda^{3/2}`` and ``y = R t^{-1/3}``, and ``lams``."""
+    """A data collapse of curves at several ambient strengths.
+
+    Fields: ``fit`` (a ModelFit of the ambient model on all points); per curve the
+    scaled data ``x`` = t Lambda^{3/2} (dimensionless when t is in t_c and Lambda in
+    1/t_c^{2/3}) and ``y`` = R t^{-1/3} (R's unit per t's unit^{1/3}), lists of arrays;
+    ``lams`` the Lambda of each curve."""
 
     fit: ModelFit
     x: list

@@ -26,10 +26,14 @@ __all__ = ["BootstrapResult", "bootstrap"]
 
 @dataclass
 class BootstrapResult:
-    """``params``: name -> (median, 16th percentile, 84th percentile, std) of the refits;
-    ``samples``: name -> array; ``n_failed`` refits that did not converge or raised
-    (``failures``: their distinct messages); ``n_warned`` refits during which the
-    minimiser warned (``warnings``: the distinct messages); ``seconds``."""
+    """Bootstrap intervals of one fit's parameters (each in the unit of its parameter).
+
+    Fields: ``params`` name -> (median, 16th percentile, 84th percentile, std) of the
+    refits; ``samples`` name -> array of the refitted values; ``n_boot`` refits asked;
+    ``n_failed`` refits that did not converge or raised (``failures``: their distinct
+    messages); ``method`` "residual", "parametric" or "pairs"; ``seconds`` wall time
+    (s); ``n_warned`` refits during which the minimiser warned (``warnings``: the
+    distinct messages)."""
 
     params: dict
     samples: dict

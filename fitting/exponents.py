@@ -19,9 +19,12 @@ __all__ = ["EnsembleSlopes", "ensemble_local_exponents", "decay_test", "DecayTes
 
 @dataclass(frozen=True)
 class EnsembleSlopes:
-    """Per window: the geometric centre ``t``, ``lo``/``hi`` edges, the mean slope over
-    the runs, its standard error ``err`` (ddof = 1; NaN for one run), the per-run slopes
-    ``runs`` (n_windows, n_runs) and the number of samples ``n`` in each window."""
+    """Local exponents d ln Y / d ln t of an ensemble, per window.
+
+    Fields: ``t`` the window's geometric centre and ``lo``/``hi`` its edges (t's unit);
+    ``slope`` the mean slope over the runs (dimensionless) and ``err`` its standard
+    error (ddof = 1; NaN for one run); ``runs`` the per-run slopes (n_windows, n_runs);
+    ``n`` the number of samples in each window."""
 
     t: np.ndarray
     lo: np.ndarray
@@ -82,7 +85,10 @@ class DecayTest:
     1/(2 ln(t/t1)), i.e. c1 -> 2. ``z_const`` = c1 / err, ``z_log`` = (c1 - 2) / err:
     how many standard errors each hypothesis lies from the data; ``chi2_const`` and
     ``chi2_log`` the chi-square of beta(t) under each (a constant fitted; c0 fitted with
-    c1 = 2), with ``dof`` degrees of freedom each (n - 1)."""
+    c1 = 2), with ``dof`` degrees of freedom each (n - 1).
+
+    Fields ``c0``, ``c1`` and the 1-sigma ``c1_err`` are dimensionless (ln t with t in
+    the caller's unit: c0 depends on it, c1 does not)."""
 
     c0: float
     c1: float

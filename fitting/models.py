@@ -376,7 +376,13 @@ class AmbientScalingModel(_GrowthModel):
 # --------------------------------------------------------------------------- registry
 @dataclass(frozen=True)
 class ModelSpec:
-    """A named growth law: ``build(d, space)`` returns the lmfit Model."""
+    """A named growth law of the registry.
+
+    Fields: ``name`` (registry key); ``description`` (one line); ``build`` (d, space)
+    -> the lmfit Model (d the dimension, space "log" or "linear"); ``needs_lam`` whether
+    the model takes Lambda per point (ambient); ``truth`` d -> sample parameters in the
+    law's units (R in the curve's length unit, t in its time unit) for tests and
+    docs."""
 
     name: str
     description: str

@@ -156,7 +156,10 @@ def local_slope(t, R, sigma=None, width=None, min_points=5):
 
 @dataclass(frozen=True)
 class Window:
-    """A proposed fit window [t_min, t_max] with a label and the reason for it."""
+    """A proposed fit window.
+
+    Fields: ``t_min``, ``t_max`` its edges (t's unit, data points); ``label`` "all",
+    "power-law", "early" or "late"; ``reason`` one line saying why it is proposed."""
 
     t_min: float
     t_max: float

@@ -32,8 +32,12 @@ def slug(s: str) -> str:
 
 @dataclass(frozen=True)
 class Variant:
-    """One curve (one ensemble) of a figure: a label, scene changes at every scale, extra
-    changes at the quick/tiny and at the paper scale, and the scales that run it."""
+    """One curve (one ensemble) of a figure.
+
+    Fields: ``label`` (shown in the legend); ``changes`` scene keys changed at every
+    scale, ``quick`` extra changes at the quick and tiny scales, ``paper`` at the paper
+    scale (scene units: lengths in diameters, times in t_c); ``scales`` the scales
+    that run it."""
 
     label: str
     changes: dict = field(default_factory=dict)
@@ -48,10 +52,13 @@ class Variant:
 
 @dataclass
 class FigureData:
-    """Everything a figure's drawing and report rows need: named arrays (curves), and
-    JSON-able ``numbers`` (report rows, in order) and ``info`` (labels, windows, flags
-    for the drawing), plus what it was computed from (``inputs``: scene hashes) and what
-    that cost (``cost``: one-core seconds, ensembles run and loaded)."""
+    """Everything a figure's drawing and report rows need.
+
+    Fields: ``figure`` its number; ``scale`` ("tiny", "quick", "paper"); ``arrays``
+    named arrays (curves; times in t_c, lengths in diameters); JSON-able ``numbers``
+    (report rows, in order) and ``info`` (labels, windows, flags for the drawing);
+    ``inputs`` what it was computed from (scene hashes); ``cost`` what that cost
+    (one-core seconds, ensembles run and loaded)."""
 
     figure: int
     scale: str
@@ -100,9 +107,15 @@ def _jsonable(o):
 
 @dataclass
 class Context:
-    """Where and how figures are made: the scale, the output folder (figures in
-    OUT/figures, ensembles and figure data in OUT/data), the executor and workers for
-    the realisations, whether saved data may be reused, and a log function."""
+    """Where and how figures are made.
+
+    Fields: ``scale``; ``out`` the output folder (figures in OUT/figures, ensembles and
+    figure data in OUT/data); ``executor`` and ``workers`` for the realisations;
+    ``reuse`` whether saved data may be reused; ``log`` a function of one message;
+    ``cost`` one-core seconds (s) and ensembles run and loaded, filled as figures run;
+    ``memo`` ensembles made in this call, by key; ``progress`` a progress bar per
+    ensemble (on a terminal); ``force`` replace saved ensembles of other scenes;
+    ``label`` what the progress bar names (the figure)."""
 
     scale: str
     out: Path

@@ -38,8 +38,9 @@ def fit(t, R, err, models, window, d=2):
             dropped = int(np.sum(ok & ~has & inside))
             ok &= has
             sig = err[ok]
+    # the figures read parameters only: no BCK-vs-t^{1/3} side fits on other windows
     return fitting.compare_models(t[ok], R[ok], sig, models=models, window=window,
-                                  d=d), dropped
+                                  d=d, head_to_head=False), dropped
 
 
 def late_window(t_clean_end):

@@ -17,7 +17,11 @@ from .report import write_report
 
 @dataclass
 class Outcome:
-    """What became of one figure: its data, or the error that stopped it (a message)."""
+    """What became of one figure.
+
+    Fields: ``data`` its FigureData (None if it failed); ``error`` the message that
+    stopped it (None if it did not); ``wall_s`` wall time (s); ``reused`` whether it
+    was redrawn from saved figure data."""
 
     data: FigureData | None
     error: str | None

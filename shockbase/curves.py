@@ -40,8 +40,14 @@ _S = {"sigma_r", "sigma", "r_err", "err", "dr", "sigmar", "error", "yerr", "sigm
 
 @dataclass
 class Curve:
-    """One curve: arrays t, R, optional sigma (1-sigma error of R), a name, metadata
-    (the sidecar) and the format it was read from ("project" or "webplotdigitizer")."""
+    """One curve R(t) as read from a file.
+
+    Fields: ``t`` times and ``R`` radii (float arrays, in the units the sidecar's
+    ``units`` names: t_c and particle diameters for simulated curves, t_s and R_s for the
+    synthetic experiment-like ones); ``sigma`` the 1-sigma error of R in R's unit, or
+    None; ``name``; ``meta`` the JSON sidecar (units, source, method, licence,
+    ``synthetic``); ``fmt`` the format it was read from ("project" or
+    "webplotdigitizer")."""
 
     t: np.ndarray
     R: np.ndarray

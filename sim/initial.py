@@ -218,10 +218,15 @@ def check_feasible(scene, concurrent: int = 1) -> int:
 # ---- the system of one seed of a scene -----------------------------------------------
 @dataclass
 class Initial:
-    """An initial state before the engine is built: positions and velocities (the
-    impulse particles first), the impulse point(s), t_c (engine time per t_c), notes for
-    the output's metadata, and engine-level effect parameters made by scene effects
-    (e.g. ambient particle types)."""
+    """An initial state before the engine is built.
+
+    Fields: ``positions`` (N, d) in diameters and ``velocities`` (N, d) in the unit of
+    v0, the impulse particles first (``n_impulse`` of them); ``centre`` the impulse
+    point (diameters) and ``centres`` (k, d) the impulse points when there are several
+    (else None); ``box`` side (diameters); ``dim``; ``v0`` the impulse speed; ``info``
+    notes for the output's metadata; ``engine_effects`` engine-level effect parameters
+    made by scene effects (e.g. ambient particle types). ``t_c`` (a property) is the
+    engine time per t_c."""
 
     positions: np.ndarray
     velocities: np.ndarray
@@ -246,7 +251,12 @@ class Initial:
 
 @dataclass
 class System:
-    """What `build_system` makes: the engine plus what observables need."""
+    """What `build_system` makes: the engine plus what observables need.
+
+    Fields: ``engine`` (sim.Engine, in its own time unit); ``centre`` the impulse point
+    (diameters; the mean of them for several); ``t_c`` engine time per t_c;
+    ``n_particles``; ``info`` notes for the output's metadata; ``centres`` (k, d)
+    impulse points when there are several (diameters), else None."""
 
     engine: Engine
     centre: np.ndarray              # the impulse point (mean of them for several)

@@ -93,7 +93,10 @@ class Sample:
 
 @dataclass(frozen=True)
 class Observable:
-    """name, unit, definition, compute(Sample) -> value; `feature`: a kernel feature
+    """A recorded observable.
+
+    Fields: ``name``; ``unit`` (text, e.g. "diameter", "mass * velocity"); ``doc`` its
+    definition; ``compute`` Sample -> value in that unit; ``feature`` a kernel feature
     of the registry it needs compiled in (None: reads the plain state)."""
 
     name: str
@@ -334,6 +337,12 @@ def _delta_share(series):
 
 @dataclass(frozen=True)
 class Derived:
+    """A quantity computed after a run from recorded series.
+
+    Fields: ``name``; ``needs`` the observables it is computed from; ``unit`` (text);
+    ``doc`` its definition; ``compute`` series dict -> array in that unit, one value per
+    sample."""
+
     name: str
     needs: tuple
     unit: str

@@ -28,6 +28,7 @@ from __future__ import annotations
 import json
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,7 +47,8 @@ UNITS = {"t": "t_c = 1/(v0 n^(1/d))", "length": "particle diameter",
          "velocity": "the unit of v0 and delta", "mass": "particle mass",
          "energy": "mass * velocity^2", "radial_momentum": "mass * velocity"}
 
-__all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "write_result",
+__all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "MeanSeries",
+           "write_result",
            "read_result", "load_ensemble", "merge_runs", "export_curve", "pack_snapshots",
            "unpack_snapshots", "result_paths", "partial_paths", "check_result_target",
            "save_result", "existing_meta", "is_npz"]
@@ -54,8 +56,11 @@ __all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "write_
 
 @dataclass(frozen=True)
 class Snapshot:
-    """Positions of every particle at time t (t_c; float32 diameters, wrapped into the
-    box), which have moved, and their type (0 E or plain, 1 type I, 2 removed)."""
+    """The particles at one time.
+
+    Fields: ``t`` the time (t_c); ``positions`` (N, d) float32 in diameters, wrapped
+    into the box; ``moving`` (N,) bool, set once a particle has moved; ``type`` (N,)
+    int8: 0 E or plain, 1 type I (ambient effect), 2 removed (hopping)."""
 
     t: float
     positions: np.ndarray
@@ -85,14 +90,43 @@ def unpack_snapshots(arrays) -> list:
 
 @dataclass
 class RunResult:
-    """Series at the sample times plus snapshots and metadata (units in module doc).
-    ``meta["status"]`` is "complete" or "interrupted" (then the series hold the samples
-    taken so far)."""
+    """One run: series at the sample times plus snapshots and metadata.
+
+    Fields (units in the module docstring):
+
+    * ``t``: sample times (t_c);
+    * ``series``: observable name -> array at the times ``t`` (radius in diameters,
+      energy in mass velocity^2, ...; ``sim.observables.table()`` lists names and units);
+    * ``snapshots``: list of :class:`Snapshot`;
+    * ``meta``: seed, scene, version, wall time, event counts, ``meta["status"]``
+      ("complete" or "interrupted": then the series hold the samples taken so far).
+
+    Read like an ensemble: ``run.mean(name)`` is the series (derived observables
+    included) and ``run.stderr(name)`` NaN (one realisation has no standard error), as
+    :class:`EnsembleResult` of one run gives; ``ensemble.series[name]`` is the mean.
+    """
 
     t: np.ndarray
     series: dict
     snapshots: list
     meta: dict
+
+    n_runs = 1
+
+    def mean(self, name) -> np.ndarray:
+        """The observable `name` (raw or derived) at the times ``t``, as a float array:
+        the mean over this one realisation."""
+        if name in self.series:
+            return np.asarray(self.series[name], dtype=float)
+        extra = derived(self.series)
+        if name not in extra:
+            raise KeyError(f"no observable {name!r}; have "
+                           f"{', '.join(list(self.series) + list(extra))}")
+        return np.asarray(extra[name], dtype=float)
+
+    def stderr(self, name) -> np.ndarray:
+        """NaN at every sample: one realisation has no standard error."""
+        return np.full(np.shape(self.mean(name)), np.nan)
 
     @property
     def complete(self) -> bool:
@@ -113,9 +147,39 @@ class RunResult:
         return out
 
 
+class MeanSeries(Mapping):
+    """Read-only mapping observable name -> ensemble mean (computed when read), so that
+    ``ensemble.series["radius"]`` reads like ``run.series["radius"]``.  Keys are the
+    recorded observables; derived ones are read with ``ensemble.mean(name)``."""
+
+    def __init__(self, ensemble):
+        self._ens = ensemble
+
+    def __getitem__(self, name):
+        if name not in self._ens.runs[0].series:
+            raise KeyError(f"no observable {name!r}; have {', '.join(self)}")
+        return self._ens.mean(name)
+
+    def __iter__(self):
+        return iter(self._ens.runs[0].series)
+
+    def __len__(self):
+        return len(self._ens.runs[0].series)
+
+    def __repr__(self):
+        return f"MeanSeries({', '.join(self)})"
+
+
 @dataclass
 class EnsembleResult:
-    """Per-seed runs and their average with standard errors (ddof = 1)."""
+    """Per-seed runs and their average with standard errors (ddof = 1).
+
+    Fields: ``scene`` (:class:`sim.Scene`, its times in t_c and lengths in diameters)
+    and ``runs`` (list of :class:`RunResult`, one per seed).  ``t`` (t_c) are the sample
+    times every run has; ``mean(name)``, ``stderr(name)`` and ``stack(name)`` read an
+    observable in its own unit (module docstring); ``series`` maps each recorded
+    observable to its mean, as ``RunResult.series`` does for one run.
+    """
 
     scene: Scene
     runs: list
@@ -123,6 +187,16 @@ class EnsembleResult:
     def __post_init__(self):
         if not self.runs:
             raise InputError("an ensemble needs at least one run")
+
+    @property
+    def series(self) -> MeanSeries:
+        """Observable name -> mean over the runs (``series["radius"]`` =
+        ``mean("radius")``), read like ``RunResult.series``."""
+        return MeanSeries(self)
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.runs)
 
     @property
     def t(self):
@@ -155,8 +229,7 @@ class EnsembleResult:
         m = self.n_samples
         rows = []
         for r in self.runs:
-            a = r.series[name] if name in r.series else derived(r.series)[name]
-            rows.append(np.asarray(a, dtype=float)[:m])
+            rows.append(r.mean(name)[:m])
         return np.stack(rows)
 
     def mean(self, name):

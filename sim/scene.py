@@ -43,8 +43,33 @@ MAX_PHI = RSA_MAX_PHI      # random sequential addition jams above these packing
 class Scene:
     """A simulation scene. Times in units of t_c, lengths in diameters (module doc).
 
-    effects : mapping effect name -> mapping of its parameters (``sim.effects``; unknown
-        names or keys are errors, missing keys take their defaults).
+    Fields (TOML keys of the same names):
+
+    * ``name``: label of the scene and its outputs (non-empty text);
+    * ``dim``: dimension, 1 (rods), 2 (disks) or 3 (spheres);
+    * ``box``: side L of the square/cubic box (diameters);
+    * ``phi``: packing fraction (area or volume fraction, dimensionless; at most the
+      random-sequential-addition limit of ``dim``);
+    * ``v0``: speed of the impulse particles (the velocity unit of v0 and delta);
+    * ``restitution``: coefficient of restitution r, 0..1 (dimensionless), used when the
+      normal approach speed exceeds ``delta``;
+    * ``delta``: approach speed below which collisions are elastic (absolute, in v0's
+      unit; the paper's 1e-4 with v0 = 1);
+    * ``seeds``: one realisation per seed (distinct non-negative integers);
+    * ``t_end``, ``t_first``: last and first sample times (t_c);
+    * ``n_samples``: samples log-spaced from t_first to t_end;
+    * ``observables``: names recorded at each sample (``sim.observables.table()``
+      lists them with units);
+    * ``snapshot_times``: times (t_c) of particle snapshots, merged into the samples;
+    * ``boundary``: "periodic" or "walls";
+    * ``impulse``: "isotropic" (2D/3D: 2d particles along the +-axes; 1D: one rod),
+      "single" or "pair" (1D: one rod moving right, two moving apart);
+    * ``lattice_spacing``: 1D only: > 0 puts the rods on a lattice of this spacing
+      (diameters), 0 packs them at random;
+    * ``cell_size``: side of the engine's cells (diameters, >= 1; a speed knob, no
+      physics);
+    * ``effects``: mapping effect name -> mapping of its parameters (``sim.effects``;
+      unknown names or keys are errors, missing keys take their defaults).
     """
 
     name: str = "scene"

@@ -64,8 +64,12 @@ def elastic_radius(t, E0, rho0, d):
 class BCKScales:
     """Scales of the BCK solution (units as given to :func:`bck_scales`).
 
-    Attributes: ``t0``, ``R0`` (``inf`` when elastic), the inputs ``E0, N, r, rho0, d``,
-    ``omega_d`` (unit-ball volume) and ``elastic`` (``r == 1`` or ``N == 0``).
+    Fields, in the units given to :func:`bck_scales`: the inputs ``E0`` (energy of the
+    impact), ``N`` (collisions per particle per unit length, 1/length), ``r``
+    (coefficient of restitution, dimensionless), ``rho0`` (mass density, mass /
+    length^d), ``d`` (dimension); ``omega_d`` the unit-ball volume (dimensionless);
+    ``R0`` (length; ``inf`` when elastic) and ``t0`` (time) the BCK scales; ``elastic``
+    (``r == 1`` or ``N == 0``).
     """
 
     E0: float
