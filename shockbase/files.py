@@ -4,7 +4,8 @@ locations, and no silent overwrite of a result that must be kept.
 Every writer in the toolkit goes through :func:`atomic_write_text`,
 :func:`atomic_write_bytes` or :func:`atomic_savez`: the content goes to a temporary file
 beside the target and replaces it with ``os.replace``, so a reader (or a Ctrl-C) never
-sees half a file.
+sees half a file. The file gets mode 0666 less the user's umask (0644 by default), as a
+file made by any other tool does.
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import contextlib
 import io
 import os
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +21,7 @@ import numpy as np
 from .errors import InputError, OutputError
 
 __all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_savez", "atomic_path",
-           "check_writable", "same_file", "slug"]
+           "check_writable", "same_file", "slug", "umask"]
 
 
 def slug(text: str, keep: str = "-_.", default: str = "curve") -> str:
@@ -27,6 +29,33 @@ def slug(text: str, keep: str = "-_.", default: str = "curve") -> str:
     become "_" (so no path separator survives), leading/trailing "_" and "." dropped."""
     out = "".join(c if c.isalnum() or c in keep else "_" for c in str(text))
     return out.strip("_.") or default
+
+
+_UMASK_LOCK = threading.Lock()
+
+
+def umask() -> int:
+    """The process's file-mode creation mask (e.g. 0o022), read without changing it
+    where Linux shows it (/proc/self/status), else by setting and restoring it under a
+    lock."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    with _UMASK_LOCK:
+        mask = os.umask(0o022)
+        os.umask(mask)
+    return mask
+
+
+def _publish(tmp: Path, path: Path) -> None:
+    # mkstemp makes its file 0600; a new output gets the mode any other tool gives it
+    # (0666 less the umask: 0644 by default), so colleagues can read it
+    os.chmod(tmp, 0o666 & ~umask())
+    os.replace(tmp, path)
 
 
 def _tmp_beside(path: Path) -> Path:
@@ -41,7 +70,7 @@ def atomic_write_bytes(path, data: bytes) -> Path:
     tmp = _tmp_beside(path)
     try:
         tmp.write_bytes(data)
-        os.replace(tmp, path)
+        _publish(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
@@ -72,7 +101,7 @@ def atomic_path(path, suffix=""):
     tmp = Path(name)
     try:
         yield tmp
-        os.replace(tmp, path)
+        _publish(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
