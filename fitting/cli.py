@@ -19,7 +19,8 @@ def register(subparsers) -> argparse.ArgumentParser:
         "BIC, parameters with errors and correlations, warnings on parameters the data do "
         "not determine, a goodness-of-fit verdict ('no model fits this window' when every "
         "model leaves systematic residuals), BCK against t^{1/3} on the best proposed "
-        "window, the local slope; write CSV, JSON and a figure (PNG, PDF). Models: " + ", ".join(MODELS) + ".")
+        "window, the local slope; write CSV, JSON and a figure (PNG, PDF). Models: "
+        + ", ".join(MODELS) + ".")
     p.add_argument("data", nargs="*", help="CSV file(s): project format (t,R[,sigma_R]) or "
                    "a WebPlotDigitizer export")
     p.add_argument("--bundled", action="store_true", help="run every bundled dataset")
