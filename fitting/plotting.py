@@ -6,6 +6,7 @@ Figure (Agg canvas, no pyplot state, never shown) is made.  Reference lines of s
 """
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -125,8 +126,10 @@ def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
         ax.errorbar(ls.t, ls.slope, yerr=ls.err, fmt="o", ms=3, color="k", capsize=2,
                     elinewidth=0.8, label="data", zorder=3)
     else:       # an empty panel says why
-        ax.text(0.5, 0.5, "local slope of the data not computed:\n" + ls.note,
-                transform=ax.transAxes, ha="center", va="center", fontsize=6, wrap=True)
+        ax.text(0.5, 0.5, "local slope of the data not computed:\n"
+                + textwrap.fill(ls.note, 60), transform=ax.transAxes, ha="center",
+                va="center", fontsize=6, zorder=5,
+                bbox={"facecolor": "white", "edgecolor": "0.7", "lw": 0.5})
     tt = np.logspace(np.log10(comp.t[0]), np.log10(comp.t[-1]), 200)
     for i, f in enumerate(comp.fits):
         try:
