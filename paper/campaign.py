@@ -8,8 +8,9 @@ this command merges each variant's runs into the ensemble the figure loads with
     python -m paper.campaign RUNS_DIR [-o data/ensembles] [--figures 9 10 11 12 13]
     python -m paper.campaign --costs [data/ensembles]    # what each bundled variant cost
 
-A run belongs to a variant when its scene has the variant's physics (every key but the
-name and the seeds); a variant is written only when the runs cover all its seeds.
+A run belongs to a variant when its scene hashes like the variant's but for the seeds
+(``Scene.hash(ignore=("seeds",))``: a name is a label); a variant is written, as
+``<figure scene>_<variant key>.npz``, only when the runs cover all its seeds.
 """
 from __future__ import annotations
 
@@ -24,11 +25,14 @@ from sim.results import merge_runs, write_result
 from .figures import FIGURES
 
 
-def _physics(scene_dict):
-    return {k: v for k, v in scene_dict.items() if k not in ("name", "seeds")}
+BUNDLED = tuple(n for n, f in FIGURES.items() if f.bundled)   # figures 9-13
 
 
-def collect(runs_dir, out_dir, figures=(9, 10, 11, 12, 13), log=print) -> list:
+def _physics(scene):
+    return scene.hash(ignore=("seeds",))
+
+
+def collect(runs_dir, out_dir, figures=BUNDLED, log=print) -> list:
     runs_dir, out_dir = Path(runs_dir), Path(out_dir)
     files = []
     for p in sorted(runs_dir.glob("*.npz")):
@@ -39,7 +43,7 @@ def collect(runs_dir, out_dir, figures=(9, 10, 11, 12, 13), log=print) -> list:
         except ShockError:
             continue
         if ens.complete:
-            files.append((p, _physics(ens.scene.to_dict()), [r.meta["seed"] for r in ens.runs]))
+            files.append((p, _physics(ens.scene), [r.meta["seed"] for r in ens.runs]))
     written = []
     done = set()
     for n in figures:
@@ -48,7 +52,7 @@ def collect(runs_dir, out_dir, figures=(9, 10, 11, 12, 13), log=print) -> list:
             key = fig.ensemble_key(v)
             if key in done:
                 continue
-            want = _physics(scene.to_dict())
+            want = _physics(scene)
             mine = [(p, seeds) for p, ph, seeds in files if ph == want]
             have = sorted(s for _, seeds in mine for s in seeds)
             if sorted(scene.seeds) != have:
@@ -96,7 +100,7 @@ def main(argv=None) -> int:
     ap.add_argument("--costs", action="store_true",
                     help="print what each bundled ensemble in RUNS cost, and write nothing")
     ap.add_argument("-o", "--out", default="data/ensembles", help="where the ensembles go")
-    ap.add_argument("--figures", type=int, nargs="+", default=[9, 10, 11, 12, 13])
+    ap.add_argument("--figures", type=int, nargs="+", default=list(BUNDLED))
     args = ap.parse_args(argv)
     if args.costs:
         print(cost_table(args.runs))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,8 +15,9 @@ from shockbase import VERSION
 from shockbase.errors import InputError
 from shockbase.files import atomic_savez, atomic_write_text
 from shockbase.files import slug as _slug
-from sim import RunStoppedError, load_ensemble, read_result, run_ensemble
-from sim.results import check_result_target, save_result
+from sim import RunStoppedError, Scene, load_ensemble, read_result, run_ensemble
+from sim.results import (check_result_target, save_result, scene_differences,
+                         stored_scene_hash)
 
 from .scales import SCALES, scene_for
 from .style import save_figure
@@ -30,20 +32,34 @@ def slug(s: str) -> str:
     return _slug(s, keep="", default="figure")
 
 
+KEY_CHARS = re.compile(r"[a-z0-9][a-z0-9=.+-]*(_[a-z0-9=.+-]+)*")
+
+
 @dataclass(frozen=True)
 class Variant:
-    """One curve (one ensemble) of a figure: a label, scene changes at every scale, extra
-    changes at the quick/tiny and at the paper scale, and the scales that run it."""
+    """One curve (one ensemble) of a figure: a label (for the drawing and the report),
+    scene changes at every scale, extra changes at the quick/tiny and at the paper scale,
+    the scales that run it, and its key.
+
+    key: the variant's identity, which names its physics, defaults included (e.g.
+    ``visco_delta=1e-6_box=2800``): lower case, tokens joined by "_", a parameter as
+    name=value. Its saved ensemble is ``<figure scene>_<key>.npz`` (bundled ones in
+    data/ensembles), its arrays in the figure data are named by it, and a relabelled
+    variant keeps it. Without a key, the slug of the label (the 0.1 naming)."""
 
     label: str
     changes: dict = field(default_factory=dict)
     quick: dict = field(default_factory=dict)
     paper: dict = field(default_factory=dict)
     scales: tuple = SCALES
+    key: str = ""
 
-    @property
-    def key(self) -> str:
-        return slug(self.label)
+    def __post_init__(self):
+        if not self.key:
+            object.__setattr__(self, "key", slug(self.label))
+        elif not KEY_CHARS.fullmatch(self.key):
+            raise InputError(f"variant key {self.key!r} (of {self.label!r}): lower-case "
+                             "letters, digits and = . + -, in tokens joined by '_'")
 
 
 @dataclass
@@ -129,28 +145,27 @@ class Context:
     def data_dir(self) -> Path:
         return self.out / "data"
 
-    def ensemble(self, scene, key: str):
+    def ensemble(self, scene, key: str, bundled: bool = False):
         """The ensemble of `scene`, saved as OUT/data/<key>.npz (+ .json). With reuse, a
-        complete saved ensemble of the same scene (same hash) is loaded instead. A saved
-        complete ensemble of another scene is never replaced without ``force`` (checked
-        for every figure before any work by :func:`check_saved_ensembles`); one that
-        stops early (Ctrl-C, inelastic collapse) is written beside as
-        <key>.partial.npz."""
+        complete saved ensemble of the same scene (same hash) is loaded instead; for a
+        `bundled` variant at paper scale, the ensemble shipped in data/ensembles/<key>.npz
+        is loaded, and one that is missing, incomplete or of another scene is refused in
+        one line (what differs, how to rebuild it) rather than rerun. A saved complete
+        ensemble of another scene is never replaced without ``force`` (checked for every
+        figure before any work by :func:`check_saved_ensembles`); one that stops early
+        (Ctrl-C, inelastic collapse) is written beside as <key>.partial.npz."""
         path = self.data_dir / f"{key}.npz"
         memo = self.memo.get(key)
         if memo is not None and memo.scene.hash() == scene.hash():
             return memo                     # another figure of this call ran it
         if self.reuse:
-            for cand in (path, bundled_ensemble_path(key)):
-                if cand is None or not cand.exists():
-                    continue
-                _, meta = read_result(cand)
-                if meta.get("scene_hash") == scene.hash() and \
-                        meta.get("status") == "complete":
-                    ens = load_ensemble(cand)
-                    self._count(ens, "loaded")
-                    self.memo[key] = ens
-                    return ens
+            ens = self._saved(path, scene)
+            if ens is None and bundled and self.scale == "paper":
+                ens = self._bundled(key, scene)
+            if ens is not None:
+                self._count(ens, "loaded")
+                self.memo[key] = ens
+                return ens
         check_result_target(path, force=self.force, same_scene_ok=scene)
         t0 = time.perf_counter()
         try:
@@ -171,6 +186,42 @@ class Context:
             raise KeyboardInterrupt(f"ensemble {scene.name} was interrupted")
         return ens
 
+    @staticmethod
+    def _saved(path, scene):
+        """The complete ensemble of `scene` at `path`, or None."""
+        if not path.exists():
+            return None
+        _, meta = read_result(path)
+        if stored_scene_hash(meta) == scene.hash() and meta.get("status") == "complete":
+            return load_ensemble(path)
+        return None
+
+    @staticmethod
+    def _bundled(key, scene):
+        """The bundled ensemble `key` of `scene`; InputError when it is missing,
+        incomplete or of another scene."""
+        path = bundled_ensemble_path(key)
+        rebuild = ("rebuild it: run its seeds (shock simulate SCENE --seed S) and merge "
+                   "them with python -m paper.campaign RUNS -o data/ensembles, or drop "
+                   "--reuse to run every variant here")
+        if path is None or not path.exists():
+            raise InputError(f"--reuse: no bundled ensemble {key}.npz for scene "
+                             f"{scene.name!r}; {rebuild}")
+        _, meta = read_result(path)
+        if meta.get("status") != "complete":
+            raise InputError(f"--reuse: the bundled ensemble {path.name} is "
+                             f"{meta.get('status', 'not complete')}; {rebuild}")
+        if stored_scene_hash(meta) != scene.hash():
+            try:
+                diff = scene_differences(scene, Scene.from_dict(meta["scene"]))
+                what = ", ".join(f"{k} ({a!r} there, {b!r} here)"
+                                 for k, (a, b) in diff.items()) or "its hash"
+            except (InputError, KeyError, TypeError):
+                what = "a scene this version cannot read"
+            raise InputError(f"--reuse: the bundled ensemble {path.name} is not the "
+                             f"scene of this variant: it differs in {what}; {rebuild}")
+        return load_ensemble(path)
+
     def _count(self, ens, how):
         self.cost["one_core_s"] = self.cost.get("one_core_s", 0.0) + ens.one_core_seconds
         self.cost[how] = self.cost.get(how, 0) + 1
@@ -189,11 +240,9 @@ class Figure:
     variants: tuple = ()
     paper: dict = {}     # figure-level changes at paper scale
     paper_scene = True   # paper scale starts from data/scenes/paper.toml
-
-    key_prefix = ""      # saved ensembles are OUT/data/<key_prefix><variant key>.npz
-
-    def ensemble_key(self, variant) -> str:
-        return f"{self.key_prefix}{variant.key}"
+    # its paper-scale ensembles ship in data/ensembles (python -m paper.campaign): --reuse
+    # at paper scale loads them, and refuses rather than reruns one that does not match
+    bundled = False
 
     def variants_at(self, scale: str) -> list:
         return [v for v in self.variants if scale in v.scales]
@@ -210,9 +259,14 @@ class Figure:
         return ctx.data_dir / f"figure{self.number}.npz"
 
     def ensemble_key(self, variant) -> str:
-        """The file stem of a variant's saved ensemble in OUT/data: the scene's name,
-        with the variant's key when the figure has several variants."""
-        return self.scene if len(self.variants) == 1 else f"{self.scene}_{variant.key}"
+        """The file stem of a variant's saved ensemble (OUT/data, and data/ensembles for
+        the bundled ones): <the figure's scene>_<the variant's key>."""
+        return f"{self.scene}_{variant.key}"
+
+    def ensemble(self, ctx: Context, variant, scene):
+        """The ensemble of `variant` (its `scene` at ctx.scale): :meth:`Context.ensemble`
+        under :meth:`ensemble_key`, from the bundle with --reuse for bundled figures."""
+        return ctx.ensemble(scene, self.ensemble_key(variant), bundled=self.bundled)
 
     def compute(self, ctx: Context) -> FigureData:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -293,8 +347,9 @@ def check_saved_ensembles(figures, ctx) -> None:
 
 
 def clean_end(t, tp):
-    """The last sample time before the front passes PERIODIC_FRACTION of the box (the
-    end of the run's clean window), or None if no sample is clean."""
+    """The last sample time in `t` before t_periodic `tp` (the ensemble-mean front passes
+    PERIODIC_FRACTION of the box: the end of the run's clean window), or None if no
+    sample is clean. (figures._late.all_runs_clean_end cuts at the first run's front.)"""
     t = np.asarray(t, float)
     ok = t[t < tp]
     return float(ok[-1]) if ok.size else None
@@ -330,3 +385,17 @@ def fmt(v, e=None, p=3):
 
 def periodic_text(tp):
     return "no" if not np.isfinite(tp) else f"front > {PERIODIC_FRACTION} box from t = {tp:.3g}"
+
+
+PERIODIC_MARK_NOTE = f"x: that run's front passes {PERIODIC_FRACTION} box"
+
+
+def mark_periodic(ax, t, y, tp, color):
+    """Mark with an x the point of curve (t, y) at the first sample from t_periodic `tp`
+    on (the run's front passes PERIODIC_FRACTION box there); nothing when it never does,
+    or where y is not positive and finite (log axes). Explained by PERIODIC_MARK_NOTE."""
+    if tp is None or not np.isfinite(tp) or tp > t[-1]:
+        return
+    j = int(np.searchsorted(t, tp))
+    if np.isfinite(y[j]) and y[j] > 0:
+        ax.plot([t[j]], [y[j]], "x", ms=8, mew=1.5, color=color, zorder=5)

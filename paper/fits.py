@@ -16,6 +16,8 @@ import numpy as np
 
 import fitting
 
+from .figure import fmt
+
 POLICY = ("weighted least squares in ln R with sigma = the standard error over the "
           "realisations (no floor); points with zero or undefined standard error are left "
           "out of weighted fits; a single realisation is fitted unweighted")
@@ -42,7 +44,15 @@ def fit(t, R, err, models, window, d=2):
                                   d=d), dropped
 
 
+def exponent_text(t, R, err, window, d=2) -> str:
+    """The exponent alpha of a power law R ~ t^alpha fitted (:func:`fit`) on `window`
+    (t_lo, t_hi), as report text "alpha ± its standard error"."""
+    f, _ = fit(t, R, err, ("power",), window, d=d)
+    return fmt(f[0].value("alpha"), f[0].stderr("alpha"))
+
+
 def late_window(t_clean_end):
     """The late fit window: the one and a half decades that end at the last clean sample
-    (the last one before the front passes 0.4 box, or the end of the run)."""
+    (the last one before the front passes PERIODIC_FRACTION box, or the end of the
+    run)."""
     return t_clean_end / 30.0, t_clean_end

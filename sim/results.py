@@ -49,7 +49,8 @@ UNITS = {"t": "t_c = 1/(v0 n^(1/d))", "length": "particle diameter",
 __all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "write_result",
            "read_result", "load_ensemble", "merge_runs", "export_curve", "pack_snapshots",
            "unpack_snapshots", "result_paths", "partial_paths", "check_result_target",
-           "save_result", "existing_meta", "is_npz"]
+           "save_result", "existing_meta", "is_npz", "stored_scene_hash",
+           "scene_differences"]
 
 
 @dataclass(frozen=True)
@@ -244,6 +245,28 @@ def existing_meta(path):
         return "unreadable"
 
 
+def stored_scene_hash(meta):
+    """The hash (:meth:`Scene.hash`) of the scene stored in a result's metadata `meta`,
+    recomputed under this version's definition: a file written before the hash left out
+    the scene's name (granular-shock 0.1.0), or before a scene field was added, still
+    matches its scene. The stored ``scene_hash`` when the scene is missing or not
+    readable here."""
+    try:
+        return Scene.from_dict(meta["scene"]).hash()
+    except (InputError, KeyError, TypeError):
+        return meta.get("scene_hash")
+
+
+def scene_differences(want, have, ignore=()) -> dict:
+    """What makes Scene `have` another scene than `want`: {field: (have's value, want's
+    value)} over the fields :meth:`Scene.hash` covers, less those in `ignore` (as in
+    :meth:`Scene.to_dict`); empty when they hash alike."""
+    a, b = want.to_dict(), have.to_dict()
+    full = want.hash()
+    return {k: (b[k], a[k]) for k in a
+            if k not in ignore and a[k] != b[k] and want.hash(ignore=(k,)) != full}
+
+
 def check_result_target(path, *, force=False, same_scene_ok=None, protect=(),
                         what="-o") -> tuple[Path, Path]:
     """Check, before any work, that a result can be written to `path` without losing
@@ -275,7 +298,7 @@ def check_result_target(path, *, force=False, same_scene_ok=None, protect=(),
                               "--force (force=True) to replace it, or choose another output")
         if meta is not None:
             same = (same_scene_ok is not None and meta.get("status") == "complete" and
-                    meta.get("scene_hash") == same_scene_ok.hash())
+                    stored_scene_hash(meta) == same_scene_ok.hash())
             if not same:
                 kind = "complete" if meta.get("status") == "complete" else \
                     str(meta.get("status", "saved"))
@@ -285,7 +308,7 @@ def check_result_target(path, *, force=False, same_scene_ok=None, protect=(),
                                   "another output")
         pmeta = existing_meta(pnpz)
         if pmeta == "unreadable" or (pmeta is not None and same_scene_ok is not None and
-                                     pmeta.get("scene_hash") != same_scene_ok.hash()):
+                                     stored_scene_hash(pmeta) != same_scene_ok.hash()):
             raise OutputError(f"{pnpz} holds a partial result of another scene; pass --force "
                               "(force=True) to replace it, or choose another output")
     return npz, side
@@ -305,14 +328,14 @@ def save_result(result, path) -> tuple[Path, str]:
     if result.complete:
         out = write_result(result, npz)
         pm = existing_meta(pnpz)
-        if isinstance(pm, dict) and pm.get("scene_hash") == h:
+        if isinstance(pm, dict) and stored_scene_hash(pm) == h:
             pnpz.unlink()
             if pside.exists():
                 pside.unlink()
         return out, ""
     n_new = len(result.t)
     pm = existing_meta(pnpz)
-    if isinstance(pm, dict) and pm.get("scene_hash") == h and \
+    if isinstance(pm, dict) and stored_scene_hash(pm) == h and \
             int(pm.get("n_saved_samples", -1)) > n_new:
         return pnpz, (f"kept the earlier partial result {pnpz.name} "
                       f"({pm['n_saved_samples']} samples; this run has {n_new})")
@@ -399,10 +422,7 @@ def merge_runs(paths, scene: Scene) -> EnsembleResult:
     run or an ensemble, e.g. one `shock simulate --seed S` per seed, run apart). Every
     run must be complete and of the same physics as `scene`: the scenes may differ only
     in their name and seeds (the ensemble takes `scene`'s name and the runs' seeds)."""
-    def physics(d):
-        return {k: v for k, v in d.items() if k not in ("name", "seeds")}
-
-    want = physics(scene.to_dict())
+    want = scene.hash(ignore=("seeds",))
     runs = []
     for path in paths:
         arrays, meta = read_result(path)
@@ -413,11 +433,10 @@ def merge_runs(paths, scene: Scene) -> EnsembleResult:
                                                         unpack_snapshots(arrays), meta)])
         else:
             ens = load_ensemble(path)
-        got = physics(ens.scene.to_dict())
-        if got != want:
-            diff = sorted(k for k in want if got.get(k) != want[k])
+        if ens.scene.hash(ignore=("seeds",)) != want:
+            diff = scene_differences(scene, ens.scene, ignore=("seeds",))
             raise InputError(f"{path}: its scene differs from {scene.name!r} in "
-                             f"{', '.join(diff)}")
+                             f"{', '.join(sorted(diff))}")
         for r in ens.runs:
             if r.meta.get("status") != "complete":
                 raise InputError(f"{path}: run of seed {r.meta.get('seed')} is not complete")

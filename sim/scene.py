@@ -218,9 +218,19 @@ class Scene:
         d["effects"] = self.effects.thaw()
         return d
 
-    def hash(self) -> str:
-        """Content hash (what the physics depends on and what is recorded)."""
-        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+    def hash(self, ignore=()) -> str:
+        """Content hash of what the physics depends on and what is recorded: every field
+        but the name, which only labels the scene (so renaming a scene or a figure
+        variant keeps its hash, and its saved runs stay valid), and but the fields in
+        `ignore` (e.g. ``("seeds",)`` to match one seed's run with its ensemble). The one
+        definition of "the same scene" for results, checkpoints, figure data,
+        ``python -m paper.campaign`` and ``shock paper --reuse``."""
+        d = self.to_dict()
+        for k in dict.fromkeys(("name", *ignore)):
+            if k not in d:
+                raise InputError(f"ignore: {k!r} is not a scene field")
+            del d[k]
+        blob = json.dumps(d, sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
     # ---- TOML ----------------------------------------------------------------------

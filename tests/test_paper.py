@@ -159,7 +159,8 @@ def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
 def test_reuse_ignores_data_of_another_scene(tmp_path, monkeypatch):
     run_figures([3], scale="tiny", out=tmp_path, quiet=True)
     from sim import load_ensemble, write_result
-    path = tmp_path / "data" / "fig_3.npz"
+    key = FIGURES[3].ensemble_key(FIGURES[3].variants[0])
+    path = tmp_path / "data" / f"{key}.npz"
     ens = load_ensemble(path)
     ens.scene = ens.scene.replace(t_end=ens.scene.t_end * 2)       # another scene hash
     write_result(ens, path)
@@ -172,7 +173,7 @@ def test_reuse_ignores_data_of_another_scene(tmp_path, monkeypatch):
     # a complete ensemble of another scene is not replaced unless asked, and that is
     # known before anything runs
     from shockbase.errors import OutputError
-    with pytest.raises(OutputError, match="fig_3.npz already holds a complete result"):
+    with pytest.raises(OutputError, match=re.escape(f"{key}.npz already holds a complete result")):
         run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
     assert calls == []
     run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True, force=True)
@@ -231,7 +232,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
     scene's hash, so that --reuse redraws them without running anything."""
     from paper.figure import bundled_ensemble_path
-    from sim.results import read_result
+    from sim.results import read_result, stored_scene_hash
 
     long = {v.label: s for v, s in FIGURES[9].scenes("paper") if "long" in v.label}
     assert long["delta = 1e-4, long"].box == 3500.0 and long["delta = 1e-4, long"].t_end == 1e7
@@ -262,7 +263,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
             path = bundled_ensemble_path(fig.ensemble_key(v))
             assert path is not None and path.exists(), (n, v.label)
             _, meta = read_result(path)
-            assert meta["scene_hash"] == scene.hash(), (n, v.label)
+            assert stored_scene_hash(meta) == scene.hash(), (n, v.label)
             assert meta["status"] == "complete" and meta["n_runs"] == len(scene.seeds)
 
 
@@ -276,8 +277,8 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     from paper.figures import _late
     from sim import load_ensemble
 
-    ens = load_ensemble(bundled_ensemble_path("late_2d_delta___1e_4__long"))
-    b = _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+    ens = load_ensemble(bundled_ensemble_path("late_2d_step_delta=1e-4_box=3500"))
+    b = _late.exponents(ens, "radial_momentum", 10.0, _late.all_runs_clean_end(ens))
     rows = [r for r in _late.floor_by_window(ens, b) if r[0] >= 1e3]
     t, speed, share = (np.array(c) for c in zip(*rows))
     whole = (sum(r.meta["delta_rule_collisions"] for r in ens.runs)
@@ -299,7 +300,7 @@ def _hopping_bundles(keep):
     for v, scene in FIGURES[11].scenes("paper"):
         if keep(scene):
             ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
-            assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+            assert _late.all_runs_clean_end(ens) == pytest.approx(scene.t_end)
             yield scene, ens
 
 
@@ -423,16 +424,16 @@ def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing(
 
     def beta(key):
         ens = load_ensemble(bundled_ensemble_path(key))
-        return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+        return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.all_runs_clean_end(ens))
 
-    high, b_high = beta("late_2d_viscoelastic__delta___1e_5")
-    low, b_low = beta("late_2d_viscoelastic")
+    high, b_high = beta("late_2d_visco_delta=1e-5")
+    low, b_low = beta("late_2d_visco_delta=1e-6")
     assert np.allclose(b_high.t, b_low.t)
     late = b_high.t >= 1e3
     free = _late.floor_free(high, b_high) & late
     assert 2 <= free.sum() < late.sum()
     assert np.all(np.abs(b_high.slope - b_low.slope)[free] < 2e-4)
     assert b_high.slope[-1] - b_low.slope[-1] > 1e-3
-    _, b_lower = beta("late_2d_viscoelastic__delta___1e_7")
+    _, b_lower = beta("late_2d_visco_delta=1e-7")
     assert np.allclose(b_lower.t, b_low.t) and np.all(_late.floor_free(low, b_low)[late])
     assert np.all(np.abs(b_lower.slope - b_low.slope)[late] < 5e-4)

@@ -6,8 +6,9 @@ import numpy as np
 
 import fitting
 from shockbase.errors import InputError
+from sim.observables import BUDGET_FIELDS
 
-from ..figure import PERIODIC_FRACTION
+from ..figure import PERIODIC_FRACTION, fmt
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
@@ -15,12 +16,36 @@ DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymp
 # viscoelastic runs at delta = 1e-5 and 1e-6 (L = 1000, the same packings) agree to 1e-4
 # there and part by 5e-4 at 50 delta (docs/asymptotics.md)
 FLOOR_FREE = 100.0
+# the momentum budget's four terms (sim.observables.BUDGET_FIELDS): flights and
+# collisions, in the core and in the shell
+BUDGET_TERMS = ("flight_core", "flight_shell", "collision_core", "collision_shell")
 
 
 def viscoelastic(delta: float) -> dict:
     """A variant's scene changes for viscoelastic particles (r = the scene's restitution
     at the impact speed v0, sim.effects) with an elastic floor at `delta`."""
     return {"delta": delta, "effects": {"viscoelastic": {"v_ref": 1.0}}}
+
+
+def decay_row(d, template, c1_ref=None):
+    """A decay test `d` (from :func:`decay`, or None) as report text: `template`
+    (str.format) filled with c1 (formatted "c1 ± error"), z_const, chi2_const, z_log,
+    chi2_log, dof and, given c1_ref, z_ref = (c1 - c1_ref) / its error; None for None."""
+    if d is None:
+        return None
+    z_ref = None if c1_ref is None else (d.c1 - c1_ref) / d.c1_err
+    return template.format(c1=fmt(d.c1, d.c1_err), z_const=d.z_const,
+                           chi2_const=d.chi2_const, z_log=d.z_log, chi2_log=d.chi2_log,
+                           dof=d.dof, z_ref=z_ref)
+
+
+def budget_shares(B, i0, i1, fields) -> np.ndarray:
+    """Per run, the share of the growth of P from sample i0 to sample i1 that each of the
+    momentum budget's `fields` (sim.observables.BUDGET_FIELDS) makes: an array (runs,
+    len(fields)). `B`: the stacked budget (runs, samples, BUDGET_FIELDS), P first."""
+    dP = B[:, i1, 0] - B[:, i0, 0]
+    j = [BUDGET_FIELDS.index(f) for f in fields]
+    return (B[:, i1, j] - B[:, i0, j]) / dP[:, None]
 
 
 def decay(b, window):
@@ -116,9 +141,10 @@ def report_delta_crossover(numbers: dict, label: str, ens):
     return t_delta
 
 
-def clean_end(ens) -> float:
+def all_runs_clean_end(ens) -> float:
     """The last sample time before any run's front (radius_front, else radius) passes
-    PERIODIC_FRACTION of the box: the end of the window every run is clean in."""
+    PERIODIC_FRACTION of the box: the end of the window every run is clean in (unlike
+    paper.figure.clean_end, which cuts at the ensemble-mean front's crossing)."""
     name = "radius_front" if "radius_front" in ens.scene.observables else "radius"
     fronts = ens.stack(name)
     t = ens.t

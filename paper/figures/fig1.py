@@ -14,11 +14,11 @@ class SnapshotsFigure(Figure):
     title = "moving/stationary particles"
     claim = "moving particles cluster at the rim of an empty disk (r = 0.10)"
     scene = "fig_1"
-    variants = (Variant("r = 0.1"),)
+    variants = (Variant("r = 0.1", key="r=0.1"),)
 
     def compute(self, ctx):
         (v, scene), = self.scenes(ctx.scale)
-        ens = ctx.ensemble(scene, self.ensemble_key(v))
+        ens = self.ensemble(ctx, v, scene)
         run0 = ens.runs[0]
         box = scene.box
         rf = dict(zip(run0.t, run0.series["radius_front"]))

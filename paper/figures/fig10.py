@@ -14,7 +14,7 @@ from ..style import COLORS, T_LABEL, axes_for
 from . import _late
 from .fig9 import FIGURE as FIG9
 
-TERMS = ("flight_core", "flight_shell", "collision_core", "collision_shell")
+TERMS = _late.BUDGET_TERMS
 LABELS = {"flight_core": "free flights, core", "flight_shell": "free flights, shell",
           "collision_core": "collisions, core", "collision_shell": "collisions, shell",
           "flight_open": "flights under way", "removed": "removed"}
@@ -23,7 +23,6 @@ LABELS = {"flight_core": "free flights, core", "flight_shell": "free flights, sh
 class Budget2DFigure(Figure):
     number = 10
     paper_number = None
-    key_prefix = "late_2d_"
     name = "fig10_budget_2d"
     title = "beyond the paper: the radial-momentum budget in 2D"
     claim = ("(not in the paper) P is conserved once the rim has formed; here: exactly what "
@@ -32,14 +31,15 @@ class Budget2DFigure(Figure):
     variants = FIG9.variants
     paper = FIG9.paper
     paper_scene = FIG9.paper_scene
-    DRAWN = "delta___1e_4__long"          # the variant the panels show
+    bundled = FIG9.bundled
+    DRAWN = "step_delta=1e-4_box=3500"         # the variant the panels show
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             t = ens.t
-            t_end = _late.clean_end(ens)
+            t_end = _late.all_runs_clean_end(ens)
             B = ens.stack("momentum_budget")                 # (runs, t, fields)
             mean = {f: B[:, :, i].mean(axis=0) for i, f in enumerate(BUDGET_FIELDS)}
             k = v.key
@@ -57,11 +57,9 @@ class Budget2DFigure(Figure):
             i0 = int(np.searchsorted(t, lo))
             i1 = int(np.searchsorted(t, hi, side="right")) - 1
             if i1 > i0:
-                dP = B[:, i1, 0] - B[:, i0, 0]
+                fields = TERMS + ("flight_open", "removed")
                 shares = []
-                for f in TERMS + ("flight_open", "removed"):
-                    j = BUDGET_FIELDS.index(f)
-                    s = (B[:, i1, j] - B[:, i0, j]) / dP
+                for f, s in zip(fields, _late.budget_shares(B, i0, i1, fields).T):
                     se = s.std(ddof=1) / np.sqrt(len(s)) if len(s) > 1 else np.nan
                     shares.append(f"{LABELS[f]} {fmt(100 * s.mean(), 100 * se, 2)} %")
                 numbers[f"{lab}: growth of P on [{t[i0]:.2g}, {t[i1]:.2g}] t_c "

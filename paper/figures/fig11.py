@@ -10,6 +10,8 @@ with the per-particle one (LONG_PAPER, LONG_PER_PARTICLE); at delta = 1e-5, 1e-6
 the per-particle one at 1e-6 to 1e8 t_c."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..figure import Figure, FigureData, Variant, fmt
@@ -66,14 +68,17 @@ def decay_halves(a, window) -> list:
     return out
 
 
+DECAY_ROW = "c1 = {c1}, chi2 of a constant {chi2_const:.3g} ({dof} dof)"
+
+
 def _decay_row(a, window) -> str:
     """:func:`decay_halves` as a report row."""
     parts = []
     for name, (w, d) in zip(("all", "first half", "second half"), decay_halves(a, window)):
         if d is None:
             return "n/a (fewer than three windows)" if name == "all" else "; ".join(parts)
-        parts.append(f"{name} ({a.t[w[0]]:.2g}-{a.t[w[-1]]:.2g}): c1 = {fmt(d.c1, d.c1_err)}, "
-                     f"chi2 of a constant {d.chi2_const:.3g} ({d.dof} dof)")
+        parts.append(f"{name} ({a.t[w[0]]:.2g}-{a.t[w[-1]]:.2g}): "
+                     + _late.decay_row(d, DECAY_ROW))
     return "; ".join(parts)
 
 
@@ -81,10 +86,10 @@ def _per_decade(ens, t_end) -> str:
     """Removals, collisions and the delta rule's share of the collisions in each decade
     of the clean window (means over the runs): when the hopping stops and why."""
     parts = []
-    for e in range(1, 9):
+    first = math.ceil(math.log10(ens.t[0] * 0.9999)) + 1
+    last = math.floor(math.log10(t_end * 1.0001))
+    for e in range(max(first, 1), last + 1):
         hi, lo = 10.0 ** e, 10.0 ** (e - 1)
-        if hi > t_end * 1.0001 or lo < ens.t[0] * 0.9999:
-            continue
         rem, dc, ddr = _late.change_over(ens, ("removed", "collisions", "delta_rule"),
                                          lo, hi)
         share = ddr / dc if dc > 0 else float("nan")
@@ -95,8 +100,8 @@ def _per_decade(ens, t_end) -> str:
 class HoppingLongFigure(Figure):
     number = 11
     paper_number = None
-    key_prefix = "hop_long_"
     paper_scene = False
+    bundled = True
     name = "fig11_hopping_long"
     title = "beyond the paper: hopping at late times"
     claim = ("(the paper's Fig. 8 to 1e6 t_c) with hopping R ~ t^0.18 late; here: 1.5-3 "
@@ -104,28 +109,31 @@ class HoppingLongFigure(Figure):
              "smaller delta, where it does so later; and what each test schedule removes")
     scene = "hop_long"
     variants = (
-        Variant("paper's schedule, v0 = 10", paper=LONG_PAPER),
+        Variant("paper's schedule, v0 = 10", paper=LONG_PAPER,
+                key="paper-tests_v0=10_step_delta=1e-4"),
         Variant("per-particle schedule, v0 = 10",
                 {"effects": {"hopping": {"scope": "particle", "every": 1}}},
-                paper=LONG_PER_PARTICLE),
+                paper=LONG_PER_PARTICLE, key="particle-tests_v0=10_step_delta=1e-4"),
         Variant("paper's schedule, delta = 1e-5", {"delta": 1e-5}, paper=SMALL_DELTA,
-                scales=("paper",)),
+                scales=("paper",), key="paper-tests_v0=10_step_delta=1e-5"),
         Variant("paper's schedule, delta = 1e-6", {"delta": 1e-6}, paper=SMALLER_DELTA,
-                scales=("paper",)),
+                scales=("paper",), key="paper-tests_v0=10_step_delta=1e-6"),
         Variant("paper's schedule, delta = 1e-7", {"delta": 1e-7}, paper=SMALLER_DELTA,
-                scales=("paper",)),
+                scales=("paper",), key="paper-tests_v0=10_step_delta=1e-7"),
         Variant("paper's schedule, viscoelastic, delta = 1e-7", _late.viscoelastic(1e-7),
-                paper=VISCOELASTIC, scales=("paper",)),
+                paper=VISCOELASTIC, scales=("paper",),
+                key="paper-tests_v0=10_visco_delta=1e-7"),
         Variant("per-particle schedule, delta = 1e-6",
                 {"delta": 1e-6, "effects": {"hopping": {"scope": "particle", "every": 1}}},
-                paper=PER_PARTICLE_SMALLER_DELTA, scales=("paper",)),
+                paper=PER_PARTICLE_SMALLER_DELTA, scales=("paper",),
+                key="particle-tests_v0=10_step_delta=1e-6"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
-            t_end = _late.clean_end(ens)
+            ens = self.ensemble(ctx, v, scene)
+            t_end = _late.all_runs_clean_end(ens)
             a = _late.exponents(ens, "radius", 10.0, t_end)
             k = v.key
             arrays.update(_late.pack(f"alpha_{k}", a))
@@ -190,7 +198,7 @@ class HoppingLongFigure(Figure):
             if c.get("t_delta"):
                 axes[0].axvline(c["t_delta"], color=COLORS[i], ls=":", lw=0.9)
         axes[0].set_title("hopping, kappa = 0.2 (dotted: t_delta, where the front's speed "
-                          "falls below 3 delta)", fontsize=8)
+                          f"falls below {_late.DELTA_FACTOR:g} delta)", fontsize=8)
         for i, c in enumerate(cs):
             k = c["key"]
             axes[1].plot(A[f"t_{k}"], A[f"removed_{k}"], "-", color=COLORS[i], lw=1.2,

@@ -7,59 +7,58 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.observables import BUDGET_FIELDS
-
-from ..figure import Figure, FigureData, Variant, fmt
+from ..figure import Figure, FigureData, Variant
 from ..style import COLORS, T_LABEL, axes_for
 from . import _late
 
 MID = {"box": 120.0, "t_end": 3e4, "seeds": (1, 2), "n_samples": 37}
 LEVEL = 1e4     # beta's trend is tested on windows from here on (where it stops falling)
 C1_2D = 1.1     # 2D's measured decay rate of beta (figure 9), the yardstick of that test
+TREND_ROW = ("c1 = {c1}: {z_const:+.1f} sigma from a constant beta (chi2 {chi2_const:.3g}, "
+             "{dof} dof), {z_ref:+.1f} sigma from 2D's rate")
 
 
 def _trend_row(b):
     """The decay test (fitting.decay_test) of the local exponents `b` of P on the windows
     from LEVEL on, as a report row; None with fewer than three such positive ones."""
     late = b.t >= LEVEL
-    d = _late.decay(b, late)
-    if d is None:
+    row = _late.decay_row(_late.decay(b, late), TREND_ROW, c1_ref=C1_2D)
+    if row is None:
         return None
-    return (f"c1 = {fmt(d.c1, d.c1_err)}: {d.z_const:+.1f} sigma from a constant beta "
-            f"(chi2 {d.chi2_const:.3g}, {d.dof} dof), {(d.c1 - C1_2D) / d.c1_err:+.1f} sigma "
-            f"from 2D's rate; beta from {b.slope[late][0]:.4f} to {b.slope[late][-1]:.4f} "
-            f"over {late.sum()} windows")
+    return (f"{row}; beta from {b.slope[late][0]:.4f} to {b.slope[late][-1]:.4f} over "
+            f"{late.sum()} windows")
 
 
 class Late3DFigure(Figure):
     number = 12
     paper_number = None
-    key_prefix = "late_3d_"
     paper_scene = False
+    bundled = True
     name = "fig12_late_3d"
     title = "beyond the paper: inelastic spheres in 3D"
     claim = ("(not in the paper) momentum conservation: R ~ t^(1/4) in 3D; the pushed "
              "shell: t^(2/7); which one, and how it moves with delta")
     scene = "late_3d"
     variants = (
-        Variant("delta = 1e-4", paper={**MID, "seeds": (1, 2, 3, 4)}),
-        Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID),
+        Variant("delta = 1e-4", paper={**MID, "seeds": (1, 2, 3, 4)}, key="step_delta=1e-4"),
+        Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID, key="step_delta=1e-5"),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
-                paper=MID),
+                paper=MID, key="step_delta=1e-6"),
         # the same a decade further (3.06 M spheres; R_front(3.2e5) = 78 < 0.4 L): run to
         # 1e5 t_c (8 samples a decade), then continued on the same grid (sim.runner);
         # about 50 one-core minutes a seed here
         Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
-                paper={"box": 200.0, "t_end": 10 ** 5.5, "seeds": (1, 2, 3), "n_samples": 45}),
+                paper={"box": 200.0, "t_end": 10 ** 5.5, "seeds": (1, 2, 3), "n_samples": 45},
+                key="step_delta=1e-6_box=200"),
         Variant("viscoelastic", _late.viscoelastic(1e-6),
-                quick={"t_end": 1e3, "n_samples": 25}, paper=MID),
+                quick={"t_end": 1e3, "n_samples": 25}, paper=MID, key="visco_delta=1e-6"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
-            t_end = _late.clean_end(ens)
+            ens = self.ensemble(ctx, v, scene)
+            t_end = _late.all_runs_clean_end(ens)
             k = v.key
             lab = (f"{v.label} (L = {scene.box:g}, {len(ens.runs)} runs, clean to "
                    f"{t_end:.2g} t_c)")
@@ -88,12 +87,9 @@ class Late3DFigure(Figure):
             B = ens.stack("momentum_budget")
             i0 = int(np.searchsorted(t, t_end / 30.0))
             if i1 > i0:
-                dP = B[:, i1, 0] - B[:, i0, 0]
-                parts = []
-                for f in ("flight_core", "flight_shell", "collision_core", "collision_shell"):
-                    j = BUDGET_FIELDS.index(f)
-                    s = (B[:, i1, j] - B[:, i0, j]) / dP
-                    parts.append(f"{f.replace('_', ' ')} {100 * s.mean():.0f} %")
+                shares = _late.budget_shares(B, i0, i1, _late.BUDGET_TERMS)
+                parts = [f"{f.replace('_', ' ')} {100 * s:.0f} %"
+                         for f, s in zip(_late.BUDGET_TERMS, shares.mean(axis=0))]
                 numbers[f"{lab}: growth of P on [{t[i0]:.2g}, {t[i1]:.2g}], shares"] = \
                     "; ".join(parts)
         info = {"curves": curves, "csv_comment": "3D local exponents per half decade"}

@@ -29,8 +29,8 @@ def exact(d):
 class ElasticBlastFigure(Figure):
     number = 13
     paper_number = None
-    key_prefix = "elastic_"
     paper_scene = False
+    bundled = True
     name = "fig13_elastic_blast"
     title = "beyond the paper: the elastic blast as a control"
     claim = ("(the paper cites the elastic scaling R ~ t^(2/(d+2))) exponents of R, of the "
@@ -39,19 +39,20 @@ class ElasticBlastFigure(Figure):
     scene = "elastic_blast"
     variants = (
         Variant("2D", paper={"box": 2000.0, "t_end": 3e4, "seeds": (1, 2, 3),
-                             "n_samples": 37}),
+                             "n_samples": 37}, key="d=2"),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
                 # a decade longer than L = 120 allows: front ~100 < 0.4 L at 1e4 t_c
                 # (8.4 M spheres, about 4e7 collisions a run)
-                paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2, 3), "n_samples": 33}),
+                paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2, 3), "n_samples": 33},
+                key="d=3"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             d = scene.dim
-            t_end = _late.clean_end(ens)
+            t_end = _late.all_runs_clean_end(ens)
             k = v.key
             lab = (f"{v.label} (L = {scene.box:g}, {len(ens.runs)} runs, clean to "
                    f"{t_end:.2g} t_c)")

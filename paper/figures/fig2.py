@@ -6,8 +6,9 @@ import math
 import numpy as np
 
 from .. import fits
-from ..figure import (PERIODIC_FRACTION, Figure, FigureData, Variant, clean_end,
-                      ensemble_t_periodic, fmt, not_clean, periodic_text)
+from ..figure import (PERIODIC_FRACTION, PERIODIC_MARK_NOTE, Figure, FigureData, Variant,
+                      clean_end, ensemble_t_periodic, fmt, mark_periodic, not_clean,
+                      periodic_text)
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, guide, shade_periodic, tex
 
 
@@ -22,22 +23,24 @@ class RadialMomentumFigure(Figure):
         # delta = 1e-2 to 1e6 t_c at paper scale costs > 24 CPU-min per realisation (the
         # gas behind the front stays elastic below delta and keeps colliding); to 3e5:
         # 80 s. delta = 1e-6 to 1e5: 100 s (1.6e8 collisions, 77 % under the delta rule)
-        Variant("delta = 1e-2", {"delta": 1e-2}, {}, {"t_end": 3e5}),
-        Variant("delta = 1e-4", {"delta": 1e-4}),
-        Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}, {"t_end": 1e5}),
-        Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}),
+        Variant("delta = 1e-2", {"delta": 1e-2}, {}, {"t_end": 3e5}, key="r=0.1_delta=1e-2"),
+        Variant("delta = 1e-4", {"delta": 1e-4}, key="r=0.1_delta=1e-4"),
+        Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}, {"t_end": 1e5},
+                key="r=0.1_delta=1e-6"),
+        Variant("r = 1 (elastic)", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4},
+                key="r=1"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             t = ens.t
             p, e = ens.mean("radial_momentum"), ens.stderr("radial_momentum")
             share = ens.mean("delta_share")
             tp = ensemble_t_periodic(ens)
             # every row uses this run's own clean window: the samples before its front
-            # passes 0.4 box. Beyond it the radial momentum is not the shock's: with the
+            # passes PERIODIC_FRACTION box. Beyond it the radial momentum is not the shock's: with the
             # minimum image, particles past half the box count with r_hat reversed, which
             # is how the whole-run "P(t_end)/P(max) = -0.663" of delta = 1e-2 came about.
             hi = clean_end(t, tp)
@@ -52,10 +55,9 @@ class RadialMomentumFigure(Figure):
             cut = "t_end" if hi == t[-1] else f"t = {hi:.3g}, the last sample before the " \
                 f"front passes {PERIODIC_FRACTION} box"
             if elastic:
-                f, _ = fits.fit(t, p, e, ("power",), (max(t[0], hi / 30), hi))
-                numbers[f"{v.label}: exponent of P(t) on [{max(t[0], hi / 30):.3g}, "
-                        f"{hi:.3g}] (paper 1/2)"] = fmt(f[0].value("alpha"),
-                                                       f[0].stderr("alpha"))
+                lo = max(t[0], hi / 30)
+                numbers[f"{v.label}: exponent of P(t) on [{lo:.3g}, {hi:.3g}] (paper "
+                        "1/2)"] = fits.exponent_text(t, p, e, (lo, hi))
                 continue
             late = (t >= hi / 10) & (t <= hi)
             clean = t <= hi
@@ -66,9 +68,8 @@ class RadialMomentumFigure(Figure):
             # a plateau has slope 0; the momentum argument turns a slope s into the
             # radius exponent (1 + s)/3
             if hi / t[0] > 30:
-                f, _ = fits.fit(t, p, e, ("power",), (hi / 100, hi))
                 numbers[f"{v.label}: log-slope of P(t) on [{hi / 100:.3g}, {hi:.3g}] "
-                        "(plateau: 0)"] = fmt(f[0].value("alpha"), f[0].stderr("alpha"))
+                        "(plateau: 0)"] = fits.exponent_text(t, p, e, (hi / 100, hi))
             numbers[f"{v.label}: delta-rule share at {cut}"] = fmt(share[clean][-1])
         # the delta -> 0 trend on one window that every inelastic run covers before its
         # periodic images: equal slopes mean the residual growth is not the delta rule's
@@ -80,11 +81,9 @@ class RadialMomentumFigure(Figure):
             if lo >= min(arrays[f"t_{c['key']}"][0] for c in inel):
                 for c in inel:
                     k = c["key"]
-                    f, _ = fits.fit(arrays[f"t_{k}"], arrays[f"P_{k}"], arrays[f"P_err_{k}"],
-                                    ("power",), (lo, hi))
                     numbers[f"{c['label']}: log-slope of P(t) on the common window "
-                            f"[{lo:.3g}, {hi:.3g}]"] = fmt(f[0].value("alpha"),
-                                                          f[0].stderr("alpha"))
+                            f"[{lo:.3g}, {hi:.3g}]"] = fits.exponent_text(
+                        arrays[f"t_{k}"], arrays[f"P_{k}"], arrays[f"P_err_{k}"], (lo, hi))
         tp = min((c["t_periodic"] for c in curves), default=math.inf)   # every run
         numbers["periodic"] = periodic_text(tp)
         info = {"curves": curves, "t_periodic": tp,
@@ -101,11 +100,7 @@ class RadialMomentumFigure(Figure):
             ok = p > 0
             ax.errorbar(t[ok], p[ok], yerr=e[ok], fmt="o-", ms=2.5, lw=1, color=COLORS[i],
                         label=tex(c["label"]), capsize=0, elinewidth=0.6)
-            tp = c["t_periodic"]
-            if tp is not None and np.isfinite(tp) and tp <= t[-1]:
-                j = int(np.searchsorted(t, tp))
-                if p[j] > 0:
-                    ax.plot([t[j]], [p[j]], "x", ms=8, mew=1.5, color=COLORS[i], zorder=5)
+            mark_periodic(ax, t, p, c["t_periodic"], COLORS[i])
             ax2.plot(t, share, "o-", ms=2.5, lw=1, color=COLORS[i], label=tex(c["label"]))
             if c["elastic"]:
                 kk = len(t) // 2
@@ -120,7 +115,7 @@ class RadialMomentumFigure(Figure):
         tp = data.info["t_periodic"]
         for a in (ax, ax2):
             shade_periodic(a, tp, label=a is ax)
-        ax.text(0.99, 0.07, "x: that run's front passes 0.4 box", transform=ax.transAxes,
+        ax.text(0.99, 0.07, PERIODIC_MARK_NOTE, transform=ax.transAxes,
                 ha="right", va="bottom", fontsize=6, color="darkorange")
         return fig
 

@@ -20,11 +20,11 @@ class RadiusBCKFigure(Figure):
     claim = ("BCK fitted at early times (R0 = 10.30 ± 0.21, t0 = 35.79 ± 2.35) captures "
              "only short times; late R ~ t^(1/3)")
     scene = "fig_3"
-    variants = (Variant("r = 0.1"),)
+    variants = (Variant("r = 0.1", key="r=0.1"),)
 
     def compute(self, ctx):
         (v, scene), = self.scenes(ctx.scale)
-        ens = ctx.ensemble(scene, self.ensemble_key(v))
+        ens = self.ensemble(ctx, v, scene)
         t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
         tp = ensemble_t_periodic(ens)
         hi = clean_end(t, tp)              # rows rest on the clean window only

@@ -5,8 +5,14 @@ import math
 
 import numpy as np
 
-from ..figure import (Figure, FigureData, Variant, clean_end, ensemble_t_periodic, fmt,
-                      not_clean, periodic_text)
+from ..figure import (PERIODIC_FRACTION, PERIODIC_MARK_NOTE, Figure, FigureData, Variant,
+                      clean_end, ensemble_t_periodic, fmt, mark_periodic, not_clean,
+                      periodic_text)
+
+# the row of the late N R: its window is the decade before the front passes
+# PERIODIC_FRACTION box (the row's key, unchanged since 0.1)
+LATE_NR = ("late N R (mean ± sd over the decade before the front passes "
+           f"{PERIODIC_FRACTION} box, or the run's last)")
 from ..style import COLORS, T_LABEL, axes_for, shade_periodic, tex
 
 
@@ -18,15 +24,15 @@ class CollisionsFigure(Figure):
     claim = "N(t) constant only for r = 1; for r < 1 N R tends to an r-independent constant"
     scene = "fig_4"
     variants = (
-        Variant("r = 0.1", {"restitution": 0.1}),
-        Variant("r = 0.5", {"restitution": 0.5}),
-        Variant("r = 1.0", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}),
+        Variant("r = 0.1", {"restitution": 0.1}, key="r=0.1"),
+        Variant("r = 0.5", {"restitution": 0.5}, key="r=0.5"),
+        Variant("r = 1.0", {"restitution": 1.0}, {"t_end": 2000.0}, {"t_end": 1e4}, key="r=1"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves, tps = {}, {}, [], []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             t = ens.t
             n, nr = ens.mean("collisions_per_distance"), ens.mean("N_times_R")
             tp = ensemble_t_periodic(ens)
@@ -34,22 +40,20 @@ class CollisionsFigure(Figure):
             curves.append({"label": v.label, "key": v.key, "t_periodic": tp})
             arrays.update({f"t_{v.key}": t, f"N_{v.key}": n, f"NR_{v.key}": nr})
             # every row rests on this run's own clean window only: the decade that ends
-            # at its last sample before the front passes 0.4 box
+            # at its last sample before the front passes PERIODIC_FRACTION box
             hi = clean_end(t, tp)
             late = ((t >= hi / 10) & (t <= hi) & np.isfinite(nr) & np.isfinite(n)
                     if hi is not None else np.zeros(t.shape, bool))
             early = (t <= 10) & (t < tp) & np.isfinite(n)
             if late.any():
                 win = f"[{t[late][0]:.3g}, {t[late][-1]:.3g}]"
-                numbers[f"{v.label}: late N R (mean ± sd over the decade before the front "
-                        "passes 0.4 box, or the run's last)"] = \
+                numbers[f"{v.label}: {LATE_NR}"] = \
                     f"{fmt(np.mean(nr[late]), np.std(nr[late]))} on {win}"
                 numbers[f"{v.label}: N early (t <= 10) / N late"] = (
                     f"{fmt(np.mean(n[early]) / np.mean(n[late]))} (late on {win})"
                     if early.any() else not_clean(tp))
             else:
-                numbers[f"{v.label}: late N R (mean ± sd over the decade before the front "
-                        "passes 0.4 box, or the run's last)"] = not_clean(tp)
+                numbers[f"{v.label}: {LATE_NR}"] = not_clean(tp)
                 numbers[f"{v.label}: N early (t <= 10) / N late"] = not_clean(tp)
         tp = min(tps) if tps else math.inf
         numbers["periodic"] = periodic_text(tp)
@@ -66,13 +70,8 @@ class CollisionsFigure(Figure):
             ax.plot(t, A[f"N_{k}"], "o-", ms=2.5, lw=1, color=COLORS[i], label=tex(c["label"]))
             ax2.plot(t, A[f"NR_{k}"], "o-", ms=2.5, lw=1, color=COLORS[i],
                      label=tex(c["label"]))
-            tp = c["t_periodic"]
-            if tp is not None and np.isfinite(tp) and tp <= t[-1]:
-                j = int(np.searchsorted(t, tp))     # this run's front passes 0.4 box
-                for a, y in ((ax, A[f"N_{k}"]), (ax2, A[f"NR_{k}"])):
-                    if np.isfinite(y[j]) and y[j] > 0:
-                        a.plot([t[j]], [y[j]], "x", ms=8, mew=1.5, color=COLORS[i],
-                               zorder=5)
+            for a, y in ((ax, A[f"N_{k}"]), (ax2, A[f"NR_{k}"])):
+                mark_periodic(a, t, y, c["t_periodic"], COLORS[i])
         for a in (ax, ax2):
             a.set_xscale("log")
             a.set_yscale("log")
@@ -81,7 +80,7 @@ class CollisionsFigure(Figure):
         ax.legend(fontsize=7, frameon=False, loc="best")
         ax2.set_xlabel(T_LABEL)
         ax2.set_ylabel(r"$N\,R$ (paper: inset)")
-        ax.text(0.99, 0.02, "x: that run's front passes 0.4 box", transform=ax.transAxes,
+        ax.text(0.99, 0.02, PERIODIC_MARK_NOTE, transform=ax.transAxes,
                 ha="right", va="bottom", fontsize=6, color="darkorange")
         return fig
 

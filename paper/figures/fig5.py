@@ -3,14 +3,24 @@ and the late t^0.18 - here on the bundled SYNTHETIC stand-ins (the BCK measureme
 not public), plus BCK against power laws fitted to each curve. No simulation."""
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 
 import fitting
 from shockbase.curves import load_curves
 
 from .. import fits
-from ..figure import Figure, FigureData, fmt, slug
+from ..figure import Figure, FigureData, slug
 from ..style import COLORS, GUIDE_COLOR, axes_for, guide, loglog
+
+
+def _content_hash(csv) -> str:
+    """sha256 (16 hex digits) of a curve's CSV and its JSON sidecar."""
+    h = hashlib.sha256()
+    for p in (csv, csv.with_suffix(".json")):
+        h.update(p.read_bytes() if p.exists() else b"")
+    return h.hexdigest()[:16]
 
 
 class ExperimentFigure(Figure):
@@ -22,7 +32,9 @@ class ExperimentFigure(Figure):
     scene = None
 
     def inputs(self, scale):
-        return {p.name: p.stat().st_size for p in fitting.bundled_datasets()
+        """What the figure data depend on: a content hash of each bundled curve (its CSV
+        and JSON sidecar), so --reuse redraws anew after any edit of a curve."""
+        return {p.name: _content_hash(p) for p in fitting.bundled_datasets()
                 if p.parent.name == "experiment_like"}
 
     def compute(self, ctx):
@@ -47,9 +59,8 @@ class ExperimentFigure(Figure):
             numbers[f"{sm.get('label')}: best model by AIC"] = str(sm.get("best"))
         big = curves[-1]
         t, R, s = big.t, big.R, big.sigma
-        late, _ = fits.fit(t, R, s, ("power",), (t[len(t) // 3], t[-1]))
         numbers[f"{big.label} ({big.meta.get('impact_diameter_mm')} mm): late power "
-                "exponent (paper 0.18)"] = fmt(late[0].value("alpha"), late[0].stderr("alpha"))
+                "exponent (paper 0.18)"] = fits.exponent_text(t, R, s, (t[len(t) // 3], t[-1]))
         numbers["comparison outputs"] = str(ctx.out / "fit")
         info = {"curves": info_curves, "units": big.meta.get("units", {}),
                 "csv_comment": "SYNTHETIC experiment-like curves (not experimental data)"}

@@ -26,7 +26,7 @@ def _ambient_paper(lam_inv: int) -> Variant:
     return Variant(f"Lambda = 1/{lam_inv}", {"effects": {"ambient": {"lam": lam}}},
                    paper={"t_end": t_end, "n_samples": int(8 * math.log10(t_end)) + 1,
                           "seeds": (1, 2, 3, 4)},
-                   scales=("paper",))
+                   scales=("paper",), key=f"lambda=1over{lam_inv}")
 
 
 class AmbientFigure(Figure):
@@ -41,13 +41,14 @@ class AmbientFigure(Figure):
         # the Lambda = 0 reference (ambient effect named, bit-identical to the plain scene)
         # defines the crossover time t_x: R_Lambda(t_x) = 0.8 R_0(t_x)
         Variant("Lambda = 0", {"effects": {"ambient": {"lam": 0.0}}},
-                paper={"t_end": 9.05e5, "n_samples": 48, "seeds": (1, 2, 3, 4)}),
+                paper={"t_end": 9.05e5, "n_samples": 48, "seeds": (1, 2, 3, 4)},
+                key="lambda=0"),
         Variant("Lambda = 0.02", {"effects": {"ambient": {"lam": 0.02}}},
-                scales=("quick", "tiny")),
+                scales=("quick", "tiny"), key="lambda=0.02"),
         Variant("Lambda = 0.05", {"effects": {"ambient": {"lam": 0.05}}},
-                scales=("quick", "tiny")),
+                scales=("quick", "tiny"), key="lambda=0.05"),
         Variant("Lambda = 0.1", {"effects": {"ambient": {"lam": 0.1}}},
-                scales=("quick", "tiny")),
+                scales=("quick", "tiny"), key="lambda=0.1"),
         *[_ambient_paper(k) for k in PAPER_LAMBDAS],
     )
 
@@ -55,7 +56,7 @@ class AmbientFigure(Figure):
         arrays, numbers, curves, runs = {}, {}, [], {}
         tp = math.inf
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             lam = scene.effects["ambient"]["lam"]
             t = ens.t
             R = ens.mean("radius_I")

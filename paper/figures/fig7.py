@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import fits
-from ..figure import (Figure, FigureData, Variant, clean_end, ensemble_t_periodic, fmt,
+from ..figure import (Figure, FigureData, Variant, clean_end, ensemble_t_periodic,
                       not_clean, periodic_text)
 from ..style import (COLORS, GUIDE_COLOR, T_LABEL, axes_for, guide, loglog,
                      shade_periodic, tex)
@@ -19,26 +19,28 @@ class HoppingFigure(Figure):
     claim = "hopping kappa = 0.2: late crossover to R ~ t^0.18 for several v0"
     scene = "fig_7"
     variants = (
-        Variant("no hopping, v0 = 1", {"effects": {}}),
+        Variant("no hopping, v0 = 1", {"effects": {}}, key="no-hopping_v0=1"),
         # delta is absolute, so v0 enters through delta / v0. At paper scale v0 = 1 with
         # the paper's schedule was stopped after 8 CPU-min per realisation unfinished:
         # little is removed, so every test scans ~1e5 moving particles (docs/effects.md)
-        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny")),
-        Variant("kappa = 0.2, v0 = 3", {"v0": 3.0}, scales=("paper",)),
-        Variant("kappa = 0.2, v0 = 10", {"v0": 10.0}),
-        Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}),
+        Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny"),
+                key="paper-tests_kappa=0.2_v0=1"),
+        Variant("kappa = 0.2, v0 = 3", {"v0": 3.0}, scales=("paper",),
+                key="paper-tests_kappa=0.2_v0=3"),
+        Variant("kappa = 0.2, v0 = 10", {"v0": 10.0}, key="paper-tests_kappa=0.2_v0=10"),
+        Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}, key="paper-tests_kappa=0.2_v0=100"),
         # the same model with another test schedule: each particle after each of its own
         # collisions (O(1) per collision) instead of all moving particles every 100
         # collisions; it removes fewer particles and the exponent stays near 0.25
         Variant("kappa = 0.2, v0 = 10, per-particle tests",
                 {"v0": 10.0, "effects": {"hopping": {"scope": "particle", "every": 1}}},
-                scales=("paper",)),
+                scales=("paper",), key="particle-tests_kappa=0.2_v0=10"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves, tps = {}, {}, [], []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
+            ens = self.ensemble(ctx, v, scene)
             t, R, e = ens.t, ens.mean("radius"), ens.stderr("radius")
             tp = ensemble_t_periodic(ens)
             tps.append(tp)
@@ -50,13 +52,11 @@ class HoppingFigure(Figure):
                 numbers[f"{v.label}: every row"] = not_clean(tp)
                 continue
             lo, hi = fits.late_window(end)
-            f, _ = fits.fit(t, R, e, ("power",), (lo, hi))
             numbers[f"{v.label}: late exponent on [{lo:.3g}, {hi:.3g}] (paper 0.18 with "
-                    "hopping)"] = fmt(f[0].value("alpha"), f[0].stderr("alpha"))
+                    "hopping)"] = fits.exponent_text(t, R, e, (lo, hi))
             if hi / 10 > t[0]:
-                last, _ = fits.fit(t, R, e, ("power",), (hi / 10, hi))
                 numbers[f"{v.label}: exponent over the last decade [{hi / 10:.3g}, "
-                        f"{hi:.3g}]"] = fmt(last[0].value("alpha"), last[0].stderr("alpha"))
+                        f"{hi:.3g}]"] = fits.exponent_text(t, R, e, (hi / 10, hi))
             if "removed" in scene.observables:
                 removed = ens.mean("removed")
                 j = int(np.flatnonzero(t <= hi)[-1])

@@ -19,11 +19,12 @@ class AmbientSnapshotsFigure(Figure):
     paper = {"n_samples": 31}
     variants = (Variant("Lambda = 1/800", paper={"seeds": (1,), "t_end": 2e5,
                                                  "n_samples": 43,
-                                                 "snapshot_times": (1e3, 1e4, 4e4, 2e5)}),)
+                                                 "snapshot_times": (1e3, 1e4, 4e4, 2e5)},
+                        key="lambda=1over800"),)
 
     def compute(self, ctx):
         (v, scene), = self.scenes(ctx.scale)
-        ens = ctx.ensemble(scene, self.ensemble_key(v))
+        ens = self.ensemble(ctx, v, scene)
         run0 = ens.runs[0]
         box = scene.box
         lam = scene.effects["ambient"]["lam"]

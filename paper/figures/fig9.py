@@ -24,22 +24,21 @@ VISCO_LONG = {"box": 2800.0, "t_end": 1e7, "n_samples": 71, "seeds": (1, 2)}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
 
 
+DECAY_ROW = ("c1 = {c1}; constant beta {z_const:+.1f} sigma away (chi2 {chi2_const:.3g}), "
+             "1/(2 ln t) {z_log:+.1f} sigma (chi2 {chi2_log:.3g}), {dof} dof")
+
+
 def _decay_row(b, window):
     """The decay test of the local exponents `b` in the windows `window` (a mask), as a
     report row; None when fewer than three of them are positive."""
-    d = _late.decay(b, window)
-    if d is None:
-        return None
-    return (f"c1 = {fmt(d.c1, d.c1_err)}; constant beta {d.z_const:+.1f} sigma away (chi2 "
-            f"{d.chi2_const:.3g}), 1/(2 ln t) {d.z_log:+.1f} sigma (chi2 {d.chi2_log:.3g}), "
-            f"{d.dof} dof")
+    return _late.decay_row(_late.decay(b, window), DECAY_ROW)
 
 
 class Late2DFigure(Figure):
     number = 9
     paper_number = None
-    key_prefix = "late_2d_"
     paper_scene = False
+    bundled = True
     name = "fig9_late_2d"
     title = "beyond the paper: the late-time law in 2D"
     claim = ("(not in the paper) R ~ t^(1/3) because P is conserved; here: is P "
@@ -48,34 +47,36 @@ class Late2DFigure(Figure):
     # quick: L = 150 - 450; paper: L = 1000 to 1e6 t_c (the paper's scene,
     # data/scenes/paper.toml) and L = 3500 to 1e7 for "long"
     variants = (
-        Variant("delta = 1e-4", paper={**PAPER, "seeds": (1, 2)}),
+        Variant("delta = 1e-4", paper={**PAPER, "seeds": (1, 2)}, key="step_delta=1e-4"),
         Variant("delta = 1e-4, long", quick={"box": 450.0, "t_end": 6e4, "n_samples": 39},
-                paper=BIG),
+                paper=BIG, key="step_delta=1e-4_box=3500"),
         Variant("delta = 1e-6", {"delta": 1e-6},
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
-                paper={**PAPER_SHORT, "seeds": (1, 2)}),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, key="step_delta=1e-6"),
         Variant("viscoelastic", _late.viscoelastic(1e-6),
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
-                paper={**PAPER_SHORT, "seeds": (1, 2)}),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, key="visco_delta=1e-6"),
         # the same law with a floor 10x higher and 10x lower: at 1e-5 the front's speed
         # reaches the 25-60 delta of the long runs' last decade 100x earlier, which tells
         # whether the floor sets it; at 1e-7 it stays above 1000 delta throughout
         Variant("viscoelastic, delta = 1e-5",
                 _late.viscoelastic(1e-5),
-                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",),
+                key="visco_delta=1e-5"),
         Variant("viscoelastic, delta = 1e-7",
                 _late.viscoelastic(1e-7),
-                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",)),
+                paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",),
+                key="visco_delta=1e-7"),
         Variant("viscoelastic, long",
                 _late.viscoelastic(1e-6),
-                paper=VISCO_LONG, scales=("paper",)),
+                paper=VISCO_LONG, scales=("paper",), key="visco_delta=1e-6_box=2800"),
     )
 
     def compute(self, ctx):
         arrays, numbers, curves = {}, {}, []
         for v, scene in self.scenes(ctx.scale):
-            ens = ctx.ensemble(scene, self.ensemble_key(v))
-            t_end = _late.clean_end(ens)
+            ens = self.ensemble(ctx, v, scene)
+            t_end = _late.all_runs_clean_end(ens)
             a = _late.exponents(ens, "radius", 10.0, t_end)
             af = _late.exponents(ens, "radius_front", 10.0, t_end)
             b = _late.exponents(ens, "radial_momentum", 10.0, t_end)
