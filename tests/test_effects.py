@@ -125,7 +125,16 @@ def test_ambient_background_is_thermal():
     c = v[:, 0] - v[:, 0].mean()
     kurt = np.mean(c ** 4) / np.mean(c ** 2) ** 2
     assert abs(kurt - 3.0) < 0.4, kurt         # Maxwell: 3; sd ~ sqrt(24/n) ~ 0.1
-    assert sy.info["ambient_removed_overlapping"] >= 0
+    # the background particles that drifted onto the impulse sites are the ones removed:
+    # the same seed without a thermal background keeps them all, and none that is left
+    # overlaps an impulse particle
+    plain = build_system(scene.replace(effects={"ambient": {"lam": 0.0}}), 4)
+    removed = sy.info["ambient_removed_overlapping"]
+    assert sy.n_particles == plain.n_particles - removed
+    pos = e.positions().reshape(sy.n_particles, -1)
+    d = pos[4:, None, :] - pos[None, :4, :]
+    d -= scene.box * np.round(d / scene.box)
+    assert np.sum(d ** 2, axis=2).min() >= 1.0 - 1e-9
 
 
 def test_ambient_types_spread_and_elastic_energy_conservation():

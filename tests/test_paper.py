@@ -437,3 +437,100 @@ def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing(
     _, b_lower = beta("late_2d_visco_delta=1e-7")
     assert np.allclose(b_lower.t, b_low.t) and np.all(_late.floor_free(low, b_low)[late])
     assert np.all(np.abs(b_lower.slope - b_low.slope)[late] < 5e-4)
+
+
+def test_every_variant_has_an_explicit_key_and_every_bundle_a_variant():
+    """Keys name the physics (not slugs of the labels), are unique per figure, and the
+    bundled files are exactly the paper-scale variants of the bundled figures: a renamed
+    key cannot leave a bundle behind that nothing loads."""
+    from paper.figure import KEY_CHARS, bundled_ensemble_path, slug
+    keys = set()
+    for n, fig in FIGURES.items():
+        ks = [v.key for v in fig.variants]
+        assert len(set(ks)) == len(ks), n
+        for v in fig.variants:
+            assert KEY_CHARS.fullmatch(v.key) and v.key != slug(v.label), (n, v.label)
+        if fig.bundled:
+            keys |= {fig.ensemble_key(v) for v in fig.variants_at("paper")}
+    folder = bundled_ensemble_path("x").parent
+    assert {p.stem for p in folder.glob("*.npz")} == keys
+    assert {p.stem for p in folder.glob("*.json")} == keys
+    # the defaults are in the key: every bundled 2D/3D variant names its law and delta
+    for n in (9, 11, 12):
+        assert all(("step_" in v.key or "visco_" in v.key) and "delta=" in v.key
+                   for v in FIGURES[n].variants), n
+
+
+def test_reuse_loads_a_bundle_or_refuses_in_one_line(tmp_path, monkeypatch):
+    """At paper scale a bundled variant is loaded whatever its scene's name; one whose
+    physics differs from its bundle is refused, naming what differs and how to rebuild
+    it; one without a bundle too: --reuse never reruns it without a word."""
+    import paper.figure
+    from paper.figure import Context
+    from shockbase.errors import InputError
+
+    def no_runs(*a, **k):
+        raise AssertionError("reuse ran a simulation")
+    monkeypatch.setattr(paper.figure, "run_ensemble", no_runs)
+    fig = FIGURES[13]
+    v, scene = fig.scenes("paper")[0]
+    ctx = Context(scale="paper", out=tmp_path, reuse=True)
+    ens = fig.ensemble(ctx, v, scene.replace(name="another_label"))
+    assert ctx.cost["loaded"] == 1 and len(ens.runs) == len(scene.seeds)
+    ctx = Context(scale="paper", out=tmp_path, reuse=True)
+    with pytest.raises(InputError) as err:
+        fig.ensemble(ctx, v, scene.replace(t_end=2 * scene.t_end))
+    msg = str(err.value)
+    assert "\n" not in msg and "differs in t_end (30000.0 there, 60000.0 here)" in msg
+    assert "python -m paper.campaign" in msg
+    with pytest.raises(InputError, match="no bundled ensemble elastic_blast_renamed.npz"):
+        ctx.ensemble(scene, "elastic_blast_renamed", bundled=True)
+    # through the command: both variants load from their bundles, nothing runs
+    out = run_figures([13], scale="paper", out=tmp_path / "p", quiet=True, reuse=True)
+    assert out[13].ok and out[13].data.cost["loaded"] == 2
+
+
+def test_figure5_reuse_keys_on_the_curves_content(tmp_path, monkeypatch):
+    """An edited curve of the same size is another input (figure 5's --reuse redraws)."""
+    import shutil
+
+    from shockbase.resources import data_root
+    copy = tmp_path / "data"
+    shutil.copytree(data_root(), copy)
+    monkeypatch.setenv("SHOCK_DATA_DIR", str(copy))
+    before = FIGURES[5].inputs("quick")
+    csv = sorted((copy / "experiment_like").glob("*.csv"))[0]
+    text = csv.read_text()
+    i = next(i for i, c in enumerate(text) if c in "123456789" and i > text.find("\n"))
+    edited = text[:i] + ("2" if text[i] == "1" else "1") + text[i + 1:]
+    assert len(edited) == len(text)
+    csv.write_text(edited)
+    after = FIGURES[5].inputs("quick")
+    assert set(after) == set(before) and after[csv.name] != before[csv.name]
+    assert all(after[k] == before[k] for k in before if k != csv.name)
+
+
+def test_the_per_decade_row_covers_the_longest_runs():
+    """Figure 11's per-decade row has every whole decade of the clean window, up to the
+    1e9 t_c of the runs at delta = 1e-6 and 1e-7 (it stopped at 1e8 before 0.2.0), each
+    the change of the ensemble means over that decade."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late, fig11
+    from sim import load_ensemble
+    fig = FIGURES[11]
+    longest = [v for v, s in fig.scenes("paper") if s.t_end >= 1e9]
+    assert len(longest) == 2
+    for v in longest:
+        ens = load_ensemble(bundled_ensemble_path(fig.ensemble_key(v)))
+        end = _late.all_runs_clean_end(ens)
+        assert end >= 1e9 * 0.9999
+        parts = fig11._per_decade(ens, end).split("; ")
+        assert [p.split(":")[0] for p in parts] == [f"1e{e}" for e in range(1, 10)]
+        rem, dc, ddr = _late.change_over(ens, ("removed", "collisions", "delta_rule"),
+                                         1e8, 1e9)
+        assert parts[-1] == f"1e9: {rem:.0f}, {dc:.3g}, {ddr / dc:.3f}"
+    # a run that ends inside a decade gets none for it; one that starts late, none before
+    short = load_ensemble(bundled_ensemble_path(fig.ensemble_key(fig.variants[0])))
+    row = fig11._per_decade(short, 10 ** 7.5)
+    assert row.split("; ")[-1].startswith("1e7:")
+    assert fig11._per_decade(short, 5.0).startswith("n/a")

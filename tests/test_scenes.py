@@ -29,8 +29,46 @@ def test_scene_toml_round_trip(tmp_path):
 
 def test_bundled_scenes_load():
     from pathlib import Path
-    for f in sorted(Path(__file__).parents[1].joinpath("data", "scenes").glob("*.toml")):
-        Scene.load(f)
+
+    from shockbase.resources import bundled_scene_names
+    files = sorted(Path(__file__).parents[1].joinpath("data", "scenes").glob("*.toml"))
+    # the folder is there and holds every scene the toolkit names (paper.toml, quick.toml,
+    # the figures' scenes): an empty glob must not pass
+    assert {"paper", "quick", "fig_3", "late_2d"} <= {f.stem for f in files}
+    assert {f.stem for f in files} == set(bundled_scene_names())
+    for f in files:
+        s = Scene.load(f)
+        assert s.name == f.stem, f
+
+
+def test_the_hash_is_the_physics_not_the_name():
+    s = Scene(name="a", box=80.0, t_end=100.0)
+    assert s.replace(name="b").hash() == s.hash()
+    assert s.replace(delta=1e-6).hash() != s.hash()
+    assert s.replace(seeds=(1, 2)).hash() != s.hash()
+    assert s.replace(seeds=(1, 2)).hash(ignore=("seeds",)) == s.hash(ignore=("seeds",))
+    from sim.results import scene_differences
+    other = s.replace(name="b", delta=1e-6, t_end=200.0)
+    assert scene_differences(s, other) == {"delta": (1e-6, 1e-4), "t_end": (200.0, 100.0)}
+    with pytest.raises(ValueError, match="colour"):
+        s.hash(ignore=("colour",))
+
+
+def test_a_result_written_under_the_old_hash_still_matches_its_scene(tmp_path):
+    """Files of 0.1.0 stored a hash that included the scene's name: the scene stored
+    beside it decides, so a saved result of the same physics is not replaced silently
+    nor taken for another scene."""
+    from sim.results import check_result_target, read_result, stored_scene_hash
+    s = Scene(name="a", box=40.0, t_end=20.0, n_samples=5)
+    res = run_scene(s)
+    path = tmp_path / "r"
+    write_result(res, path)
+    npz = tmp_path / "r.npz"
+    _, meta = read_result(npz)
+    assert stored_scene_hash({**meta, "scene_hash": "0123456789abcdef"}) == s.hash()
+    check_result_target(path, same_scene_ok=s.replace(name="renamed"))
+    with pytest.raises(OSError, match="already holds a complete result"):
+        check_result_target(path, same_scene_ok=s.replace(t_end=40.0))
 
 
 @pytest.mark.parametrize("text,match", [
