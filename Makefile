@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-slow bench clean
+.PHONY: demo test test-install test-slow bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,10 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# the wheel in a fresh venv and the demo from an empty folder (not in `make test`)
+test-install: $(STAMP)
+	$(BIN)/python -m pytest -q -m install
 
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow

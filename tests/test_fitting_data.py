@@ -31,6 +31,7 @@ def test_regenerating_experiment_like_data_is_byte_identical(tmp_path):
         assert p.read_bytes() == shipped.read_bytes(), f"{p.name} differs from the shipped file"
 
 
+@pytest.mark.bundled
 def test_every_bundled_dataset_has_complete_metadata():
     paths = fitting.bundled_datasets()
     assert len(paths) >= 3
@@ -47,6 +48,7 @@ def _slope(t, R):
     return np.polyfit(np.log(t), np.log(R), 1)[0]
 
 
+@pytest.mark.bundled
 def test_experiment_like_curves_have_the_advertised_shape():
     """Independent of the fitting code: plain straight lines in log-log."""
     curves = {p.stem.rsplit("_", 1)[-1]: fitting.load_curve(p) for p in fitting.bundled_datasets()

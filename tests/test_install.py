@@ -3,7 +3,11 @@ virtual environment, and run the main commands in an empty folder outside the ch
 
 The fresh environment gets the test environment's third-party packages through a .pth
 line (a plain path: the editable install's finder there is not activated), so nothing of
-the checkout is importable; the test asserts that."""
+the checkout is importable; the test asserts that.
+
+Building and running it takes minutes (the whole demo), so those tests are not part of the
+unit suite: marked `install`, deselected by default, run by `make test-install` (CI: its
+own step of .ci/run)."""
 import os
 import subprocess
 import sys
@@ -41,6 +45,7 @@ def installed(tmp_path_factory):
     return venv, work, env
 
 
+@pytest.mark.install
 def test_the_wheel_holds_the_bundled_data_and_nothing_of_the_checkout(installed):
     venv, work, env = installed
     r = _run([str(venv / "bin" / "python"), "-c",
@@ -56,6 +61,7 @@ def test_the_wheel_holds_the_bundled_data_and_nothing_of_the_checkout(installed)
     assert int(n_curves) >= 4
 
 
+@pytest.mark.install
 def test_main_commands_run_from_an_empty_folder(installed):
     venv, work, env = installed
     shock = str(venv / "bin" / "shock")

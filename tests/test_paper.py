@@ -224,6 +224,7 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
         assert (tmp_path / "figures" / f"{FIGURES[n].name}.png").exists()
 
 
+@pytest.mark.bundled
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
     R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
@@ -267,6 +268,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
             assert meta["status"] == "complete" and meta["n_runs"] == len(scene.seeds)
 
 
+@pytest.mark.bundled
 def test_the_delta_floor_rows_follow_the_runs_own_counters():
     """figure 9's per-window row of the front's speed over delta and the share of the
     collisions under the delta rule, on the bundled delta = 1e-4 runs at L = 3500: the
@@ -304,6 +306,7 @@ def _hopping_bundles(keep):
             yield scene, ens
 
 
+@pytest.mark.bundled
 def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
     """Figure 11's bundled runs at delta = 1e-4 (2 seeds a schedule, the front below 0.4 L to
     the end):
@@ -331,6 +334,7 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
     assert last["particle"] > 1 / 3 + 0.02 and last["system"] > 0.3, last
 
 
+@pytest.mark.bundled
 def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     """Figure 11's runs of the paper's schedule at delta = 1e-5, 1e-6 and 1e-7 (4 seeds
     each, the front below 0.4 L to the end). Until a run's own t_delta the exponent of R
@@ -386,6 +390,7 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     assert np.all(np.diff(gap) > -0.002) and gap[-1] > 0.1, gap
 
 
+@pytest.mark.bundled
 def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rule():
     """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, L = 1600,
     4 seeds, to 1e8 t_c): the exponent falls, but less and less (by less than 0.005 a
@@ -410,6 +415,7 @@ def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rul
     assert d2.c1 < 0.35 * d1.c1, (d1, d2)
 
 
+@pytest.mark.bundled
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():
     """The viscoelastic runs at delta = 1e-5, 1e-6 and 1e-7 (L = 1000, the same
     packings): in every window whose front moves faster than FLOOR_FREE delta (at 1e-5)

@@ -607,3 +607,22 @@ def test_no_traceback_and_real_exit_status_in_a_subprocess(tmp_path):
                         str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().count("\n") == 0 and "phi" in r.stderr
+
+
+def test_one_environment_prefix_and_the_old_kernel_dir_name_still_read(tmp_path, monkeypatch):
+    """SHOCK_KERNEL_DIR chooses the kernel folder; GRANULAR_SHOCK_KERNEL_DIR (0.1) still
+    does when the new name is unset, with a DeprecationWarning naming the new one."""
+    from shockbase.env import getenv
+    from sim.core.build import kernel_dir
+    monkeypatch.delenv("SHOCK_KERNEL_DIR", raising=False)
+    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(tmp_path / "old"))
+    with pytest.warns(DeprecationWarning, match="set SHOCK_KERNEL_DIR instead"):
+        assert kernel_dir() == tmp_path / "old"
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(tmp_path / "new"))
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert kernel_dir() == tmp_path / "new"
+    monkeypatch.delenv("SHOCK_KERNEL_DIR")
+    monkeypatch.delenv("GRANULAR_SHOCK_KERNEL_DIR")
+    assert getenv("KERNEL_DIR", "fallback") == "fallback"

@@ -20,6 +20,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import shockbase.env
 from shockbase.errors import InputError
 from shockbase.frozen import FrozenMap
 
@@ -105,7 +106,7 @@ def _short(v):
 def kernel_dir() -> Path:
     """Folder of generated kernel modules: $GRANULAR_SHOCK_KERNEL_DIR, else a per-user
     cache folder, else the temporary folder."""
-    env = os.environ.get("GRANULAR_SHOCK_KERNEL_DIR")
+    env = shockbase.env.getenv("KERNEL_DIR")
     candidates = [Path(env)] if env else []
     candidates.append(Path.home() / ".cache" / "granular-shock" / "kernels")
     candidates.append(Path(tempfile.gettempdir()) / "granular-shock-kernels")
