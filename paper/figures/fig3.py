@@ -6,8 +6,8 @@ import numpy as np
 from shockbase.errors import InputError
 
 from .. import fits
-from ..figure import (Figure, FigureData, Variant, clean_end, ensemble_t_periodic, fmt,
-                      not_clean, periodic_text)
+from ..figure import (PERIODIC_FRACTION, Figure, FigureData, Variant, clean_end,
+                      ensemble_t_periodic, fmt, not_clean, periodic_text)
 from ..style import (COLORS, GUIDE_COLOR, REFERENCE_COLOR, T_LABEL, axes_for, guide,
                      loglog, shade_periodic)
 
@@ -49,7 +49,7 @@ class RadiusBCKFigure(Figure):
             "BCK t0 (paper 35.79 ± 2.35)": fmt(bck.value("t0"), bck.stderr("t0")),
             f"late exponent alpha, power fit on [{lo:.3g}, {hi:.3g}] (paper 1/3)": fmt(a, ae),
             (f"R measured / BCK extrapolation at t = {t[j]:.3g} (the last sample before "
-             "the front passes 0.4 box, or t_end)"): fmt(R[j] / bck_late),
+             f"the front passes {PERIODIC_FRACTION} box, or t_end)"): fmt(R[j] / bck_late),
             "points fitted (left out for zero standard error)":
                 f"BCK {bck.ndata} ({n_drop_bck}), late power law {late.ndata} ({n_drop_late})",
             "chi2 per degree of freedom (samples are correlated in time)":
