@@ -282,29 +282,29 @@ def test_kernel_folder_owned_by_another_user_or_writable_by_others(tmp_path, mon
     theirs = tmp_path / "theirs"
     theirs.mkdir(mode=0o700)
     os.chown(theirs, 65534, 65534)                  # nobody
-    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(theirs))
-    with pytest.raises(InputError, match="GRANULAR_SHOCK_KERNEL_DIR=.*owned by user 65534, not by you.*set it to a folder you own"):
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(theirs))
+    with pytest.raises(InputError, match="SHOCK_KERNEL_DIR=.*owned by user 65534, not by you.*set it to a folder you own"):
         kernel_dir()
     shared = tmp_path / "shared"
     shared.mkdir()
     shared.chmod(0o777)
-    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(shared))
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(shared))
     with pytest.raises(InputError, match="can be written by others"):
         kernel_dir()
     loose = tmp_path / "loose"                      # safe folder, unsafe parent
     loose.mkdir(mode=0o777)
     loose.chmod(0o777)
     (loose / "k").mkdir(mode=0o700)
-    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(loose / "k"))
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(loose / "k"))
     with pytest.raises(InputError, match="parent .*loose can be written by others"):
         kernel_dir()
     link = tmp_path / "link"
     link.symlink_to(theirs)
-    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(link))
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(link))
     with pytest.raises(InputError, match="symbolic link"):
         kernel_dir()
     mine = tmp_path / "mine" / "kernels"
-    monkeypatch.setenv("GRANULAR_SHOCK_KERNEL_DIR", str(mine))
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(mine))
     assert kernel_dir() == mine
     for p in (mine, mine.parent, mine / "__pycache__"):
         assert stat.S_IMODE(p.stat().st_mode) & 0o077 == 0
@@ -315,6 +315,7 @@ def test_the_shared_temp_folder_is_never_used_as_it_is(tmp_path, monkeypatch):
 
     from sim.core import build
 
+    monkeypatch.delenv("SHOCK_KERNEL_DIR", raising=False)
     monkeypatch.delenv("GRANULAR_SHOCK_KERNEL_DIR", raising=False)
     home = tmp_path / "home"
     home.mkdir()
@@ -336,5 +337,5 @@ def test_the_shared_temp_folder_is_never_used_as_it_is(tmp_path, monkeypatch):
     got.mkdir(mode=0o700)
     os.chown(got, 65534, 65534)
     with pytest.raises(InputError, match="no safe folder.*owned by user 65534.*set "
-                                         "GRANULAR_SHOCK_KERNEL_DIR"):
+                                         "SHOCK_KERNEL_DIR"):
         build.kernel_dir()

@@ -159,7 +159,8 @@ def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
 def test_reuse_ignores_data_of_another_scene(tmp_path, monkeypatch):
     run_figures([3], scale="tiny", out=tmp_path, quiet=True)
     from sim import load_ensemble, write_result
-    path = tmp_path / "data" / "fig_3.npz"
+    key = FIGURES[3].ensemble_key(FIGURES[3].variants[0])
+    path = tmp_path / "data" / f"{key}.npz"
     ens = load_ensemble(path)
     ens.scene = ens.scene.replace(t_end=ens.scene.t_end * 2)       # another scene hash
     write_result(ens, path)
@@ -172,7 +173,7 @@ def test_reuse_ignores_data_of_another_scene(tmp_path, monkeypatch):
     # a complete ensemble of another scene is not replaced unless asked, and that is
     # known before anything runs
     from shockbase.errors import OutputError
-    with pytest.raises(OutputError, match="fig_3.npz already holds a complete result"):
+    with pytest.raises(OutputError, match=re.escape(f"{key}.npz already holds a complete result")):
         run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
     assert calls == []
     run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True, force=True)
@@ -223,6 +224,7 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
         assert (tmp_path / "figures" / f"{FIGURES[n].name}.png").exists()
 
 
+@pytest.mark.bundled
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
     R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
@@ -231,7 +233,7 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
     every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
     scene's hash, so that --reuse redraws them without running anything."""
     from paper.figure import bundled_ensemble_path
-    from sim.results import read_result
+    from sim.results import read_result, stored_scene_hash
 
     long = {v.label: s for v, s in FIGURES[9].scenes("paper") if "long" in v.label}
     assert long["delta = 1e-4, long"].box == 3500.0 and long["delta = 1e-4, long"].t_end == 1e7
@@ -262,10 +264,11 @@ def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
             path = bundled_ensemble_path(fig.ensemble_key(v))
             assert path is not None and path.exists(), (n, v.label)
             _, meta = read_result(path)
-            assert meta["scene_hash"] == scene.hash(), (n, v.label)
+            assert stored_scene_hash(meta) == scene.hash(), (n, v.label)
             assert meta["status"] == "complete" and meta["n_runs"] == len(scene.seeds)
 
 
+@pytest.mark.bundled
 def test_the_delta_floor_rows_follow_the_runs_own_counters():
     """figure 9's per-window row of the front's speed over delta and the share of the
     collisions under the delta rule, on the bundled delta = 1e-4 runs at L = 3500: the
@@ -276,8 +279,8 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     from paper.figures import _late
     from sim import load_ensemble
 
-    ens = load_ensemble(bundled_ensemble_path("late_2d_delta___1e_4__long"))
-    b = _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+    ens = load_ensemble(bundled_ensemble_path("late_2d_step_delta=1e-4_box=3500"))
+    b = _late.exponents(ens, "radial_momentum", 10.0, _late.all_runs_clean_end(ens))
     rows = [r for r in _late.floor_by_window(ens, b) if r[0] >= 1e3]
     t, speed, share = (np.array(c) for c in zip(*rows))
     whole = (sum(r.meta["delta_rule_collisions"] for r in ens.runs)
@@ -299,10 +302,11 @@ def _hopping_bundles(keep):
     for v, scene in FIGURES[11].scenes("paper"):
         if keep(scene):
             ens = load_ensemble(bundled_ensemble_path(FIGURES[11].ensemble_key(v)))
-            assert _late.clean_end(ens) == pytest.approx(scene.t_end)
+            assert _late.all_runs_clean_end(ens) == pytest.approx(scene.t_end)
             yield scene, ens
 
 
+@pytest.mark.bundled
 def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
     """Figure 11's bundled runs at delta = 1e-4 (2 seeds a schedule, the front below 0.4 L to
     the end):
@@ -330,6 +334,7 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
     assert last["particle"] > 1 / 3 + 0.02 and last["system"] > 0.3, last
 
 
+@pytest.mark.bundled
 def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     """Figure 11's runs of the paper's schedule at delta = 1e-5, 1e-6 and 1e-7 (4 seeds
     each, the front below 0.4 L to the end). Until a run's own t_delta the exponent of R
@@ -385,6 +390,7 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     assert np.all(np.diff(gap) > -0.002) and gap[-1] > 0.1, gap
 
 
+@pytest.mark.bundled
 def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rule():
     """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, L = 1600,
     4 seeds, to 1e8 t_c): the exponent falls, but less and less (by less than 0.005 a
@@ -409,6 +415,7 @@ def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rul
     assert d2.c1 < 0.35 * d1.c1, (d1, d2)
 
 
+@pytest.mark.bundled
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():
     """The viscoelastic runs at delta = 1e-5, 1e-6 and 1e-7 (L = 1000, the same
     packings): in every window whose front moves faster than FLOOR_FREE delta (at 1e-5)
@@ -423,16 +430,113 @@ def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing(
 
     def beta(key):
         ens = load_ensemble(bundled_ensemble_path(key))
-        return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.clean_end(ens))
+        return ens, _late.exponents(ens, "radial_momentum", 10.0, _late.all_runs_clean_end(ens))
 
-    high, b_high = beta("late_2d_viscoelastic__delta___1e_5")
-    low, b_low = beta("late_2d_viscoelastic")
+    high, b_high = beta("late_2d_visco_delta=1e-5")
+    low, b_low = beta("late_2d_visco_delta=1e-6")
     assert np.allclose(b_high.t, b_low.t)
     late = b_high.t >= 1e3
     free = _late.floor_free(high, b_high) & late
     assert 2 <= free.sum() < late.sum()
     assert np.all(np.abs(b_high.slope - b_low.slope)[free] < 2e-4)
     assert b_high.slope[-1] - b_low.slope[-1] > 1e-3
-    _, b_lower = beta("late_2d_viscoelastic__delta___1e_7")
+    _, b_lower = beta("late_2d_visco_delta=1e-7")
     assert np.allclose(b_lower.t, b_low.t) and np.all(_late.floor_free(low, b_low)[late])
     assert np.all(np.abs(b_lower.slope - b_low.slope)[late] < 5e-4)
+
+
+def test_every_variant_has_an_explicit_key_and_every_bundle_a_variant():
+    """Keys name the physics (not slugs of the labels), are unique per figure, and the
+    bundled files are exactly the paper-scale variants of the bundled figures: a renamed
+    key cannot leave a bundle behind that nothing loads."""
+    from paper.figure import KEY_CHARS, bundled_ensemble_path, slug
+    keys = set()
+    for n, fig in FIGURES.items():
+        ks = [v.key for v in fig.variants]
+        assert len(set(ks)) == len(ks), n
+        for v in fig.variants:
+            assert KEY_CHARS.fullmatch(v.key) and v.key != slug(v.label), (n, v.label)
+        if fig.bundled:
+            keys |= {fig.ensemble_key(v) for v in fig.variants_at("paper")}
+    folder = bundled_ensemble_path("x").parent
+    assert {p.stem for p in folder.glob("*.npz")} == keys
+    assert {p.stem for p in folder.glob("*.json")} == keys
+    # the defaults are in the key: every bundled 2D/3D variant names its law and delta
+    for n in (9, 11, 12):
+        assert all(("step_" in v.key or "visco_" in v.key) and "delta=" in v.key
+                   for v in FIGURES[n].variants), n
+
+
+def test_reuse_loads_a_bundle_or_refuses_in_one_line(tmp_path, monkeypatch):
+    """At paper scale a bundled variant is loaded whatever its scene's name; one whose
+    physics differs from its bundle is refused, naming what differs and how to rebuild
+    it; one without a bundle too: --reuse never reruns it without a word."""
+    import paper.figure
+    from paper.figure import Context
+    from shockbase.errors import InputError
+
+    def no_runs(*a, **k):
+        raise AssertionError("reuse ran a simulation")
+    monkeypatch.setattr(paper.figure, "run_ensemble", no_runs)
+    fig = FIGURES[13]
+    v, scene = fig.scenes("paper")[0]
+    ctx = Context(scale="paper", out=tmp_path, reuse=True)
+    ens = fig.ensemble(ctx, v, scene.replace(name="another_label"))
+    assert ctx.cost["loaded"] == 1 and len(ens.runs) == len(scene.seeds)
+    ctx = Context(scale="paper", out=tmp_path, reuse=True)
+    with pytest.raises(InputError) as err:
+        fig.ensemble(ctx, v, scene.replace(t_end=2 * scene.t_end))
+    msg = str(err.value)
+    assert "\n" not in msg and "differs in t_end (30000.0 there, 60000.0 here)" in msg
+    assert "python -m paper.campaign" in msg
+    with pytest.raises(InputError, match="no bundled ensemble elastic_blast_renamed.npz"):
+        ctx.ensemble(scene, "elastic_blast_renamed", bundled=True)
+    # through the command: both variants load from their bundles, nothing runs
+    out = run_figures([13], scale="paper", out=tmp_path / "p", quiet=True, reuse=True)
+    assert out[13].ok and out[13].data.cost["loaded"] == 2
+
+
+def test_figure5_reuse_keys_on_the_curves_content(tmp_path, monkeypatch):
+    """An edited curve of the same size is another input (figure 5's --reuse redraws)."""
+    import shutil
+
+    from shockbase.resources import data_root
+    copy = tmp_path / "data"
+    shutil.copytree(data_root(), copy)
+    monkeypatch.setenv("SHOCK_DATA_DIR", str(copy))
+    before = FIGURES[5].inputs("quick")
+    csv = sorted((copy / "experiment_like").glob("*.csv"))[0]
+    text = csv.read_text()
+    i = next(i for i, c in enumerate(text) if c in "123456789" and i > text.find("\n"))
+    edited = text[:i] + ("2" if text[i] == "1" else "1") + text[i + 1:]
+    assert len(edited) == len(text)
+    csv.write_text(edited)
+    after = FIGURES[5].inputs("quick")
+    assert set(after) == set(before) and after[csv.name] != before[csv.name]
+    assert all(after[k] == before[k] for k in before if k != csv.name)
+
+
+def test_the_per_decade_row_covers_the_longest_runs():
+    """Figure 11's per-decade row has every whole decade of the clean window, up to the
+    1e9 t_c of the runs at delta = 1e-6 and 1e-7 (it stopped at 1e8 before 0.2.0), each
+    the change of the ensemble means over that decade."""
+    from paper.figure import bundled_ensemble_path
+    from paper.figures import _late, fig11
+    from sim import load_ensemble
+    fig = FIGURES[11]
+    longest = [v for v, s in fig.scenes("paper") if s.t_end >= 1e9]
+    assert len(longest) == 2
+    for v in longest:
+        ens = load_ensemble(bundled_ensemble_path(fig.ensemble_key(v)))
+        end = _late.all_runs_clean_end(ens)
+        assert end >= 1e9 * 0.9999
+        parts = fig11._per_decade(ens, end).split("; ")
+        assert [p.split(":")[0] for p in parts] == [f"1e{e}" for e in range(1, 10)]
+        rem, dc, ddr = _late.change_over(ens, ("removed", "collisions", "delta_rule"),
+                                         1e8, 1e9)
+        assert parts[-1] == f"1e9: {rem:.0f}, {dc:.3g}, {ddr / dc:.3f}"
+    # a run that ends inside a decade gets none for it; one that starts late, none before
+    short = load_ensemble(bundled_ensemble_path(fig.ensemble_key(fig.variants[0])))
+    row = fig11._per_decade(short, 10 ** 7.5)
+    assert row.split("; ")[-1].startswith("1e7:")
+    assert fig11._per_decade(short, 5.0).startswith("n/a")

@@ -20,6 +20,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import shockbase.env
 from shockbase.errors import InputError
 from shockbase.frozen import FrozenMap
 
@@ -121,21 +122,21 @@ def _short(v):
     return v
 
 
-KERNEL_DIR_ENV = "GRANULAR_SHOCK_KERNEL_DIR"
+KERNEL_DIR_ENV = "SHOCK_KERNEL_DIR"   # GRANULAR_SHOCK_KERNEL_DIR: deprecated, still read
 
 
 def kernel_dir() -> Path:
     """Folder of generated kernel modules and their Numba cache (``__pycache__`` in it):
-    $GRANULAR_SHOCK_KERNEL_DIR, else ~/.cache/granular-shock/kernels, else a private
+    $SHOCK_KERNEL_DIR, else ~/.cache/granular-shock/kernels, else a private
     folder of this user in the temporary folder (``granular-shock-kernels-<uid>``).
 
     The modules are imported and Numba unpickles its cache index, so whoever can write
     the folder decides what code runs. As ssh checks its keys, a folder is used only
     if it is this user's and no one else can write it or replace it
     (:func:`_unsafe_because`); folders it creates are made with mode 0700. An unsafe
-    $GRANULAR_SHOCK_KERNEL_DIR, or no safe folder at all, is refused in one line
-    (InputError) that says to set $GRANULAR_SHOCK_KERNEL_DIR."""
-    env = os.environ.get(KERNEL_DIR_ENV)
+    $SHOCK_KERNEL_DIR, or no safe folder at all, is refused in one line (InputError)
+    that says to set $SHOCK_KERNEL_DIR."""
+    env = shockbase.env.getenv("KERNEL_DIR")
     if env:
         path, why = _prepare_private_dir(Path(env).expanduser())
         if why:
