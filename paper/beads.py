@@ -1,13 +1,13 @@
 """Real beads in the paper's blast: a bidisperse mixture and rough disks against smooth
 identical disks (issue "Real beads, part 1", item 6).
 
-The base is the smooth monodisperse scene bundled as ``late_2d_delta___1e_4`` (the
+The base is the smooth monodisperse scene bundled as ``late_2d_step_delta=1e-4`` (the
 paper's scene, L = 1000, r = 0.1, delta = 1e-4, v0 = 1, to 1e6 t_c, 2 seeds, with the
 exact radial-momentum budget); each variant adds one effect:
 
-* ``bidisperse_1_4``: sizes 1:1.4 in equal numbers (number-mean diameter 1, masses
-  proportional to area), at the same area fraction 0.2;
-* ``rough_beta_0`` and ``rough_beta_0_5``: rough uniform disks, tangential restitution
+* ``sizes=bidisperse_ratio=1.4``: sizes 1:1.4 in equal numbers (number-mean diameter
+  1, masses proportional to area), at the same area fraction 0.2;
+* ``spin_beta=0`` and ``spin_beta=0.5``: rough uniform disks, tangential restitution
   0 and 0.5.
 
 Runs are made seed by seed and merged, as for the figures beyond the paper::
@@ -33,12 +33,12 @@ from shockbase.resources import data_root
 from sim import Scene, load_ensemble
 from sim.results import merge_runs, write_result
 
-BASE_KEY = "late_2d_delta___1e_4"
+BASE_KEY = "late_2d_step_delta=1e-4"
 VARIANTS = {
-    "bidisperse_1_4": {"sizes": {"distribution": "bidisperse", "ratio": 1.4,
-                                 "fraction": 0.5}},
-    "rough_beta_0": {"spin": {"beta": 0.0}},
-    "rough_beta_0_5": {"spin": {"beta": 0.5}},
+    "sizes=bidisperse_ratio=1.4": {"sizes": {"distribution": "bidisperse", "ratio": 1.4,
+                                             "fraction": 0.5}},
+    "spin_beta=0": {"spin": {"beta": 0.0}},
+    "spin_beta=0.5": {"spin": {"beta": 0.5}},
 }
 T_MIN = 100.0          # the report's half-decade windows start here (t_c)
 
