@@ -34,6 +34,8 @@ from sim import Scene, load_ensemble
 from sim.results import merge_runs, write_result
 
 BASE_KEY = "late_2d_step_delta=1e-4"
+# the smooth disks with a hundredfold lower elastic floor (bundled with figure 9)
+FLOOR_KEY = "late_2d_step_delta=1e-6"
 VARIANTS = {
     "sizes=bidisperse_ratio=1.4": {"sizes": {"distribution": "bidisperse", "ratio": 1.4,
                                              "fraction": 0.5}},
@@ -88,6 +90,11 @@ def bundle(runs_dir, out_dir=None, log=print) -> list[Path]:
     return written
 
 
+def bundled_keys() -> set:
+    """Stems of the bundled ensemble files this module owns (data/ensembles)."""
+    return {f"beads_{k}" for k in VARIANTS}
+
+
 def exponents(ens, observable="radius") -> dict:
     """Local exponents of `observable` per half decade from T_MIN (window centres "t",
     mean "slope" and standard error "err" over the runs)."""
@@ -99,7 +106,8 @@ def report_rows() -> list[str]:
     """One markdown table: alpha (of R) and beta (of the radial momentum P) per half
     decade, each bundled variant beside the smooth monodisperse runs, mean +- standard
     error over the seeds."""
-    ens = {"smooth": load_ensemble(ensembles_dir() / f"{BASE_KEY}.npz")}
+    ens = {"smooth": load_ensemble(ensembles_dir() / f"{BASE_KEY}.npz"),
+           "smooth, delta=1e-6": load_ensemble(ensembles_dir() / f"{FLOOR_KEY}.npz")}
     for key in VARIANTS:
         path = ensembles_dir() / f"beads_{key}.npz"
         if path.exists():

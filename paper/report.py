@@ -65,4 +65,13 @@ def write_report(path, outcomes: dict, scale: str, total: float) -> Path:
         for k, v in fig.rows(o.data):
             w(f"| {k} | {v} |\n")
         w("\n")
+    if scale == "paper":
+        from . import beads
+        rows = beads.report_rows()
+        w("## Real beads: a bidisperse mixture and rough disks (beyond the paper)\n\n"
+          "From the bundled runs of `paper.beads` (the paper's scene, 2 seeds each, against "
+          "the smooth runs of figure 9); alpha and beta the local exponents of R and of the "
+          "radial momentum per half decade, mean ± standard error "
+          "(docs/effects.md, 'Real beads in the paper's blast').\n\n")
+        w("\n".join(rows) + "\n\n")
     return atomic_write_text(path, buf.getvalue())

@@ -458,6 +458,8 @@ def test_every_variant_has_an_explicit_key_and_every_bundle_a_variant():
             assert KEY_CHARS.fullmatch(v.key) and v.key != slug(v.label), (n, v.label)
         if fig.bundled:
             keys |= {fig.ensemble_key(v) for v in fig.variants_at("paper")}
+    import paper.beads
+    keys |= paper.beads.bundled_keys()              # the bead variants (paper.beads)
     folder = bundled_ensemble_path("x").parent
     assert {p.stem for p in folder.glob("*.npz")} == keys
     assert {p.stem for p in folder.glob("*.json")} == keys

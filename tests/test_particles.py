@@ -425,3 +425,31 @@ def test_rough_disks_cool_with_the_temperature_ratio_of_the_maxwellian_theory(be
     measured = np.mean([_cooling_ratio(0.9, beta, seed) for seed in range(8)])
     ratio = measured / theory.rough_temperature_ratio(0.9, beta)
     assert 0.92 < ratio < 1.01
+
+
+@pytest.mark.bundled
+def test_bundled_beads_runs_mixture_like_smooth_and_roughness_without_the_late_rise():
+    """The bead variants of the paper's blast (paper.beads, bundled): a bidisperse 1:1.4
+    mixture has the exponents of identical disks within 4 standard errors (or 0.01); rough
+    disks (beta = 0, 0.5) keep alpha below 0.346 and beta below 0.035 to 1e6 t_c, where the
+    smooth runs rise past 0.355 and 0.06 (the delta rule's elastic crossover)."""
+    import paper.beads as beads
+    from sim import load_ensemble
+
+    ens = {k: load_ensemble(beads.ensembles_dir() / f"beads_{k}.npz") for k in beads.VARIANTS}
+    smooth = load_ensemble(beads.ensembles_dir() / f"{beads.BASE_KEY}.npz")
+    for k, e in ens.items():
+        assert e.complete and len(e.runs) == 2 and e.scene.effects == beads.scene(k).effects
+    ref_a, ref_b = beads.exponents(smooth, "radius"), beads.exponents(smooth, "radial_momentum")
+    mix_a = beads.exponents(ens["sizes=bidisperse_ratio=1.4"], "radius")
+    mix_b = beads.exponents(ens["sizes=bidisperse_ratio=1.4"], "radial_momentum")
+    for ref, mix in ((ref_a, mix_a), (ref_b, mix_b)):
+        assert np.allclose(ref.t, mix.t)
+        tol = np.maximum(4 * np.hypot(ref.err, mix.err), 0.01)
+        assert np.all(np.abs(ref.slope - mix.slope) <= tol)
+    assert ref_a.slope[-1] > 0.355 and ref_b.slope[-1] > 0.06
+    for k in ("spin_beta=0", "spin_beta=0.5"):
+        a, b = beads.exponents(ens[k], "radius"), beads.exponents(ens[k], "radial_momentum")
+        late = a.t > 1e4
+        assert np.all(a.slope[late] < 0.346) and np.all(b.slope[late] < 0.035)
+        assert np.all(np.diff(a.slope[late]) > -0.002)          # no fall either
