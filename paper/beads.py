@@ -25,7 +25,6 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
 
 from fitting.exponents import ensemble_local_exponents
 from shockbase.errors import ShockError
