@@ -453,3 +453,20 @@ def test_bundled_beads_runs_mixture_like_smooth_and_roughness_without_the_late_r
         late = a.t > 1e4
         assert np.all(a.slope[late] < 0.346) and np.all(b.slope[late] < 0.035)
         assert np.all(np.diff(a.slope[late]) > -0.002)          # no fall either
+
+
+@pytest.mark.parametrize("dim,effects", [
+    (1, {"sizes": {"distribution": "uniform", "width": 0.3}}),
+    (3, {"sizes": {"distribution": "bidisperse", "ratio": 1.4}, "spin": {"beta": 0.5}}),
+])
+def test_sized_and_rough_scenes_run_from_toml_in_1d_and_3d(tmp_path, dim, effects):
+    scene = sim.Scene(name=f"beads{dim}", dim=dim, box=400.0 if dim == 1 else 16.0,
+                      phi=0.3, t_end=20.0, n_samples=3, seeds=(1,), effects=effects,
+                      observables=("radius", "moving", "energy", "energy_rotational"))
+    path = tmp_path / "s.toml"
+    scene.save(path)
+    again = sim.Scene.load(path)
+    assert again == scene
+    run = sim.run_scene(again)
+    assert run.series["moving"][-1] > 2 and np.all(np.isfinite(run.series["energy"]))
+    assert (run.series["energy_rotational"][-1] > 0) == ("spin" in effects)
