@@ -48,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    if not getattr(args, "quiet", False):
+        _announce_compilation()
     with signals.stop_on_signals():
         try:
             result = args.func(args)
@@ -60,6 +62,23 @@ def main(argv: list[str] | None = None) -> int:
             print(f"shock {args.command}: {_one_line(exc)}", file=sys.stderr)
             return 2
     return int(result or 0)
+
+
+def _announce_compilation() -> None:
+    """Print the kernels' first-compilation notices (one line each) on stderr."""
+    import logging
+
+    class Stderr(logging.StreamHandler):
+        """Writes to the sys.stderr of the moment (it may be replaced after set-up)."""
+        stream = property(lambda self: sys.stderr, lambda self, value: None)
+
+    log = logging.getLogger("granular_shock.kernels")
+    if not log.handlers:
+        handler = Stderr()
+        handler.setFormatter(logging.Formatter("shock: %(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+        log.propagate = False
 
 
 def _one_line(exc) -> str:

@@ -83,6 +83,25 @@ def register(sub) -> None:
                    help="replace an existing output whose content differs")
     x.set_defaults(func=_export)
 
+    c = sub.add_parser("cache", help="the generated kernels (one per configuration, with "
+                       "their Numba cache): list them, or clear them (rebuilt on next use)")
+    c.add_argument("action", choices=("show", "clear"))
+    c.set_defaults(func=_cache)
+
+
+def _cache(args) -> int:
+    from .core.build import cached_kernels, clear_cache, kernel_dir
+
+    if args.action == "clear":
+        n = clear_cache()
+        print(f"removed {n} files of generated kernels from {kernel_dir()}")
+    else:
+        mods = cached_kernels()
+        print(f"{len(mods)} generated kernels in {kernel_dir()}")
+        for m in mods:
+            print("  " + m.stem)
+    return 0
+
 
 def _export(args) -> int:
     from .export import export

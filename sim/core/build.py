@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import logging
 import os
 import re
 import sys
@@ -276,19 +277,62 @@ def source(cfg: KernelConfig) -> str:
     return out
 
 
+# generated kernel modules kept in the kernel folder; older ones (by last use) are
+# pruned with their Numba cache when a new one is written
+KEEP_KERNELS = 64
+LOG = logging.getLogger("granular_shock.kernels")
+
+
+def cached_kernels(folder=None) -> list[Path]:
+    """The generated kernel modules in the kernel folder, most recently used first."""
+    folder = kernel_dir() if folder is None else Path(folder)
+    mods = list(folder.glob("_shock_kernel_*.py"))
+    return sorted(mods, key=lambda p: p.stat().st_mtime, reverse=True)
+
+
+def remove_kernels(paths) -> int:
+    """Delete generated kernel modules and their Numba cache files; returns how many
+    files went."""
+    gone = 0
+    for path in paths:
+        path = Path(path)
+        for f in [path, *(path.parent / "__pycache__").glob(f"{path.stem}.*")]:
+            try:
+                f.unlink()
+                gone += 1
+            except FileNotFoundError:
+                pass
+    return gone
+
+
+def clear_cache() -> int:
+    """Delete every generated kernel module and its Numba cache (``shock cache clear``);
+    they are rebuilt on next use. Returns the number of files deleted."""
+    return remove_kernels(cached_kernels())
+
+
 def load_kernels(cfg: KernelConfig):
-    """The kernel module for `cfg` (generated, imported and cached on first use)."""
+    """The kernel module for `cfg` (generated, imported and cached on first use). A
+    configuration compiled for the first time is announced on the logger
+    ``granular_shock.kernels`` (the CLI prints it), since Numba takes about a minute."""
     if cfg in _LOADED:
         return _LOADED[cfg]
     src = source(cfg)
     digest = hashlib.sha256(src.encode()).hexdigest()[:12]
     name = f"_shock_kernel_{cfg.tag}_{digest}"
-    path = kernel_dir() / f"{name}.py"
+    folder = kernel_dir()
+    path = folder / f"{name}.py"
     # write only when the content differs: Numba's cache checks the file's timestamp
     if not path.exists() or path.read_text() != src:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(src)
         os.replace(tmp, path)
+        remove_kernels(cached_kernels(folder)[KEEP_KERNELS:])
+    else:
+        os.utime(path, None)             # most recently used (pruning keeps it)
+    if not any((folder / "__pycache__").glob(f"{name}.*.nbi")):
+        LOG.info("compiling the event-driven kernel for %s (first use of this "
+                 "configuration: about a minute; cached in %s)", cfg.tag, folder)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
