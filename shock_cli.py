@@ -48,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    if not getattr(args, "quiet", False):
+    if not getattr(args, "quiet", False) and sys.stderr.isatty():
         _announce_compilation()
     with signals.stop_on_signals():
         try:
@@ -65,7 +65,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _announce_compilation() -> None:
-    """Print the kernels' first-compilation notices (one line each) on stderr."""
+    """Print the kernels' first-compilation notices (one line each) on stderr; like the
+    progress bars, only on a terminal, so that logs and error output stay as they were."""
     import logging
 
     class Stderr(logging.StreamHandler):
