@@ -56,7 +56,8 @@ class Scene:
     * ``delta``: approach speed below which collisions are elastic (absolute, in v0's
       unit; the paper's 1e-4 with v0 = 1);
     * ``seeds``: one realisation per seed (distinct non-negative integers);
-    * ``t_end``, ``t_first``: last and first sample times (t_c);
+    * ``t_end``: the last sample time (t_c);
+    * ``t_first``: the first sample time (t_c);
     * ``n_samples``: samples log-spaced from t_first to t_end;
     * ``observables``: names recorded at each sample (``sim.observables.table()``
       lists them with units);
