@@ -2,48 +2,25 @@
 
 Plot functions take ``ax=None`` and return the Axes they drew on; with ``ax=None`` a new
 Figure (Agg canvas, no pyplot state, never shown) is made.  Reference lines of slope 1/3 and
-0.18 follow the paper's comparison figure.
+0.18 follow the paper's comparison figure.  The figure, its DPI, the colours and the writer
+are the toolkit's one style, :mod:`shockbase.plotstyle` (re-exported here).
 """
 from __future__ import annotations
 
 import textwrap
-from pathlib import Path
 
 import numpy as np
+
+from shockbase.plotstyle import COLORS as _COLORS
+from shockbase.plotstyle import DPI, guide_color, new_figure, save_figure
 
 __all__ = ["new_figure", "save_figure", "DPI", "plot_fits", "plot_residuals",
            "plot_local_slope", "plot_comparison", "save_comparison_figure", "plot_collapse"]
 
-_COLORS = ["C0", "C1", "C2", "C4", "C5", "C6", "C8", "C9", "C7"]   # fitted models
-_REF_COLORS = ("0.45", "C3")      # reference slopes 1/3 and 0.18: never a model or data
 # model names as mathtext in legends
 _MODEL_LABEL = {"bck": "BCK", "power13": r"$A\,t^{1/3}$", "power12": r"$A\,t^{1/2}$",
                 "power": r"$A\,t^{\alpha}$", "momentum": r"$A\,t^{1/(d+1)}$",
                 "energy": r"$A\,t^{2/(d+2)}$"}
-DPI = 150     # every PNG the toolkit writes (fits and paper figures)
-
-
-def new_figure(nrows=1, ncols=1, figsize=(5, 4), **kw):
-    """A Figure with an Agg canvas (no global pyplot state) and its axes."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=figsize, layout="constrained")
-    FigureCanvasAgg(fig)
-    axes = fig.subplots(nrows, ncols, squeeze=False, **kw)
-    return fig, axes
-
-
-def save_figure(fig, stem) -> dict:
-    """Write <stem>.png (at :data:`DPI`) and <stem>.pdf; returns {"png": path, "pdf": path}."""
-    stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    out = {}
-    for ext in ("png", "pdf"):
-        p = stem.with_name(stem.name + f".{ext}")
-        fig.savefig(p, dpi=DPI)
-        out[ext] = p
-    return out
 
 
 def _ax(ax):
@@ -82,7 +59,7 @@ def plot_fits(comp, ax=None, extend=0.3):
             yy = f.eval_R(tt, lam=lam) if lam is not None else f.eval_R(tt)
         except Exception:  # a model that cannot be evaluated off its data is just not drawn
             continue
-        ax.plot(tt, yy, "-", color=_COLORS[i % 9], lw=1.3,
+        ax.plot(tt, yy, "-", color=_COLORS[i % len(_COLORS)], lw=1.3,
                 label=f"{_MODEL_LABEL.get(f.name, f.name)} ($\\Delta$AIC "
                       f"{f.delta_aic:.1f})")
     _shade(ax, comp)
@@ -106,7 +83,7 @@ def plot_residuals(comp, ax=None):
     """Normalised residuals (data - model)/sigma of each fit inside the window."""
     ax = _ax(ax)
     for i, f in enumerate(comp.fits):
-        ax.plot(f.t, f.norm_residual, ".", ms=3, color=_COLORS[i % 9],
+        ax.plot(f.t, f.norm_residual, ".", ms=3, color=_COLORS[i % len(_COLORS)],
                 label=_MODEL_LABEL.get(f.name, f.name))
     ax.axhline(0, color="k", lw=0.6)
     for y in (-2, 2):
@@ -118,8 +95,9 @@ def plot_residuals(comp, ax=None):
 
 
 def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
-    """Local slope d ln R / d ln t of the data (error bars) and of each fit; reference
-    lines at 1/3 and 0.18."""
+    """Local slope d ln R / d ln t of the data (error bars) and of each fit; horizontal
+    reference lines at the slopes `refs` (dimensionless; default 1/3 and 0.18), each in
+    its guide colour (:func:`shockbase.plotstyle.guide_color`)."""
     ax = _ax(ax)
     ls = comp.local_slope
     if ls.slope.size:
@@ -137,9 +115,10 @@ def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
             s = f.log_slope(tt, lam=lam) if lam is not None else f.log_slope(tt)
         except Exception:
             continue
-        ax.plot(tt, s, "-", color=_COLORS[i % 9], lw=1.2,
+        ax.plot(tt, s, "-", color=_COLORS[i % len(_COLORS)], lw=1.2,
                 label=_MODEL_LABEL.get(f.name, f.name))
-    for r, c in zip(refs, _REF_COLORS):
+    for r in refs:
+        c = guide_color(r)
         ax.axhline(r, color=c, lw=0.7, ls="--")
         ax.annotate(f"{r:.3g}", (1.0, r), xycoords=("axes fraction", "data"), fontsize=7,
                     ha="right", va="bottom", color=c)
@@ -179,7 +158,7 @@ def plot_collapse(collapse, ax=None):
     from :func:`fitting.collapse_curves`, with the fitted scaling function."""
     ax = _ax(ax)
     for i, (x, y, lam) in enumerate(zip(collapse.x, collapse.y, collapse.lams)):
-        ax.plot(x, y, ".", ms=3, color=_COLORS[i % 9], label=rf"$\Lambda$ = {lam:.3g}")
+        ax.plot(x, y, ".", ms=3, color=_COLORS[i % len(_COLORS)], label=rf"$\Lambda$ = {lam:.3g}")
     xx = np.logspace(np.log10(min(a.min() for a in collapse.x)),
                      np.log10(max(a.max() for a in collapse.x)), 200)
     ax.plot(xx, collapse.f(xx), "k-", lw=1.2, label="fitted f(x)")

@@ -1,18 +1,16 @@
-"""One style for every paper figure: matplotlib objects without pyplot state (Agg
-canvas), one DPI (fitting.plotting.DPI), mathtext labels, the periodic-image shading."""
+"""One style for every paper figure: the toolkit's figure, DPI, writer and colours
+(:mod:`shockbase.plotstyle`, shared with fitting's plots and re-exported here), mathtext
+labels, power-law guides, the periodic-image shading."""
 from __future__ import annotations
 
 import numpy as np
 
-from fitting.plotting import DPI, new_figure, save_figure
+from shockbase.plotstyle import (COLORS, DPI, GUIDE_COLOR, REFERENCE_COLOR, guide_color,
+                                 new_figure, save_figure)
 
 __all__ = ["new_figure", "axes_for", "save_figure", "DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR",
-           "shade_periodic", "guide", "loglog", "PERIODIC_NOTE", "T_LABEL", "tex"]
+           "guide_color", "shade_periodic", "guide", "loglog", "PERIODIC_NOTE", "T_LABEL", "tex"]
 
-COLORS = ["C0", "C1", "C2", "C4", "C5", "C6", "C7", "C8", "C9"]   # data curves
-REFERENCE_COLOR = "k"              # a reference data curve (simulation, Lambda = 0)
-# power-law guides: never a colour of data (tests/test_user_errors.py checks)
-GUIDE_COLOR = {"1/3": "C3", "0.18": "0.45", "1/2": "0.45", "-3/2": "C3"}
 PERIODIC_NOTE = "disturbance nears its periodic images"
 T_LABEL = r"$t\,/\,t_c$"
 
@@ -62,10 +60,12 @@ def shade_periodic(ax, t_periodic, label=True):
                 fontsize=6, color="darkorange")
 
 
-def guide(ax, t, y0, t0, slope, label, color="k", ls="--"):
-    """A power-law guide y0 (t / t0)^slope."""
+def guide(ax, t, y0, t0, slope, label, color=None, ls="--"):
+    """A power-law guide y0 (t / t0)^slope (t, t0 in one time unit, y0 in the plotted
+    unit), in `color` or else the guide colour of its slope (never a data colour)."""
     t = np.asarray(t, float)
-    ax.plot(t, y0 * (t / t0) ** slope, ls=ls, color=color, lw=1.0, label=label)
+    ax.plot(t, y0 * (t / t0) ** slope, ls=ls, color=guide_color(slope) if color is None
+            else color, lw=1.0, label=label)
 
 
 def loglog(ax, xlabel, ylabel, legend=True, **legend_kw):

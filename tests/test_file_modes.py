@@ -62,3 +62,12 @@ def test_fit_outputs_are_readable_by_others(tmp_path):
         curve = fitting.write_curve(tmp_path / "c.csv", t, 2 * t ** 0.3, meta={"name": "c"})
     for p in list(paths.values()) + [curve, curve.with_suffix(".json")]:
         assert _mode(p) == 0o644, (p.name, oct(_mode(p)))
+
+
+def test_figures_follow_the_umask(tmp_path):
+    from shockbase.plotstyle import new_figure, save_figure
+    fig, _ = new_figure(figsize=(1, 1))
+    with _umask(0o027):
+        out = save_figure(fig, tmp_path / "f")
+    assert {_mode(p) for p in out.values()} == {0o640}
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

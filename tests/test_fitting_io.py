@@ -166,6 +166,41 @@ def test_plot_functions_return_axes_and_take_ax():
     assert len(fig.axes) == 3
 
 
+def test_reference_slopes_take_the_paper_guide_colours():
+    """The fit figure's 1/3 and 0.18 lines and the paper's t^{1/3} and t^{0.18} guides
+    are drawn in the same colours (they were swapped once)."""
+    from matplotlib.colors import same_color
+
+    from fitting import plotting
+    from paper import style
+
+    t = np.logspace(0, 2, 25)
+    comp = fitting.compare_models(t, 2 * t ** 0.3 * (1 + 0.01 * np.cos(t)))
+    ax = plotting.plot_local_slope(comp)
+    refs = {round(ln.get_ydata()[0], 6): ln.get_color() for ln in ax.lines
+            if ln.get_linestyle() == "--"}
+    _, axes = plotting.new_figure()
+    for slope, key in ((1 / 3, "1/3"), (0.18, "0.18")):
+        assert same_color(refs[round(slope, 6)], style.GUIDE_COLOR[key]), key
+        style.guide(axes[0, 0], t, 1.0, 1.0, slope, key)          # default colour
+        assert same_color(axes[0, 0].lines[-1].get_color(), style.GUIDE_COLOR[key]), key
+    assert not same_color(style.GUIDE_COLOR["1/3"], style.GUIDE_COLOR["0.18"])
+
+
+def test_save_figure_writes_a_png_and_a_pdf_atomically(tmp_path):
+    from fitting import plotting
+
+    fig, axes = plotting.new_figure(figsize=(2, 1.5))
+    axes[0, 0].plot([1, 2], [1, 2])
+    out = plotting.save_figure(fig, tmp_path / "sub" / "f")
+    png, pdf = out["png"].read_bytes(), out["pdf"].read_bytes()
+    assert png.startswith(b"\x89PNG") and pdf.startswith(b"%PDF")
+    # PNG header: width and height in pixels = inches x DPI
+    w, h = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    assert (w, h) == (2 * plotting.DPI, round(1.5 * plotting.DPI))
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["f.pdf", "f.png"]
+
+
 def test_collapse_recovers_scaling_function():
     lams = (1e-3, 4e-3, 1.6e-2)
     curves = []

@@ -564,9 +564,16 @@ def test_the_bundled_sweep_example_is_documented_and_valid():
 def test_guides_never_take_a_data_colour():
     from fitting import plotting
     from paper import style
-    data = set(style.COLORS) | {style.REFERENCE_COLOR}
-    assert not set(style.GUIDE_COLOR.values()) & data
-    assert not set(plotting._REF_COLORS) & (set(plotting._COLORS) | {"k"})
+    from shockbase import plotstyle
+    data = set(plotstyle.COLORS) | {plotstyle.REFERENCE_COLOR}
+    assert not set(plotstyle.GUIDE_COLOR.values()) & data
+    assert plotstyle.guide_color(0.25) not in data          # a slope without its own colour
+    # one style: fitting's and the paper's names are shockbase.plotstyle's objects
+    for name in ("DPI", "new_figure", "save_figure"):
+        assert getattr(plotting, name) is getattr(style, name) is getattr(plotstyle, name)
+    for name in ("COLORS", "GUIDE_COLOR", "REFERENCE_COLOR"):
+        assert getattr(style, name) is getattr(plotstyle, name)
+    assert plotting._COLORS is plotstyle.COLORS
 
 
 def test_the_eta_extrapolates_the_measured_cost():
