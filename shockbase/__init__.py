@@ -7,7 +7,9 @@
 * :mod:`shockbase.frozen`  - an immutable, hashable mapping (for frozen configuration);
 * :mod:`shockbase.curves`  - the one curve format R(t): CSV + JSON sidecar, read and
   written here for both the simulation's export and the fits;
-* :mod:`shockbase.resources` - the bundled scenes and curves (package data).
+* :mod:`shockbase.resources` - the bundled scenes and curves (package data);
+* :mod:`shockbase.plotstyle` - the one plotting style (DPI, Agg figures, PNG + PDF
+  writer, data and guide colours) of fitting's and the paper's figures.
 
 Layers (nothing imports upwards): shockbase < theory < sim | fitting < paper < shock CLI.
 """
