@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["new_figure", "save_figure", "DPI", "plot_fits", "plot_residuals",
+__all__ = ["new_figure", "save_figure", "DPI", "log_axes", "plot_fits", "plot_residuals",
            "plot_local_slope", "plot_comparison", "save_comparison_figure", "plot_collapse"]
 
 _COLORS = ["C0", "C1", "C2", "C4", "C5", "C6", "C8", "C9", "C7"]   # fitted models
@@ -44,6 +44,64 @@ def save_figure(fig, stem) -> dict:
         fig.savefig(p, dpi=DPI)
         out[ext] = p
     return out
+
+
+# a minor label "5×10^{-2}" is about 4.3 em wide and 1.2 em high: labels closer than
+# this (centre to centre, in em of the tick labels' size) would touch
+_LABEL_SPACING_EM = {"x": 5.0, "y": 1.8}
+# the coefficients k of k×10^n that may be labelled, densest first
+_SUBLABELS = ((1, 2, 3, 4, 5, 6, 7, 8, 9), (1, 2, 3, 4, 5, 6, 8), (1, 2, 3, 5), (1, 2, 5),
+              (1, 3), (1,))
+
+
+def _sparse_log_formatter():
+    """Minor tick labels of a log axis that never crowd: matplotlib's default labels
+    2, 3, 4 and 6 ×10^n on an axis with at most one decade tick, which touch on a panel
+    a few inches wide ("3×10¹4×10¹"); this one labels the densest of :data:`_SUBLABELS`
+    whose closest labels (decade ticks included) are :data:`_LABEL_SPACING_EM` apart at
+    the axis' length and tick-label size when it is drawn."""
+    import math
+
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class SparseLogFormatter(LogFormatterSciNotation):
+        def set_locs(self, locs=None):
+            super().set_locs(locs)
+            if not self._sublabels or self._sublabels == {1} or self._base != 10:
+                return
+            lo, hi = sorted(self.axis.get_view_interval())
+            if not (lo > 0 and math.isfinite(hi) and hi > lo):
+                return
+            horizontal = self.axis.axis_name == "x"
+            box = self.axis.axes.bbox
+            length = box.width if horizontal else box.height      # display pixels
+            ticks = self.axis.get_major_ticks(1)
+            size = ticks[0].label1.get_fontsize() if ticks else 10.0
+            em = size * self.axis.axes.figure.dpi / 72.0
+            need = _LABEL_SPACING_EM["x" if horizontal else "y"] * em
+            per_decade = length / math.log10(hi / lo)
+            for subs in _SUBLABELS:
+                logs = [math.log10(k) + n for n in range(math.floor(math.log10(lo)),
+                                                         math.ceil(math.log10(hi)) + 1)
+                        for k in subs if lo <= k * 10.0 ** n <= hi]
+                gaps = np.diff(sorted(logs)) * per_decade
+                if not gaps.size or gaps.min() >= need:
+                    break
+            self._sublabels = set(map(float, subs))
+
+    return SparseLogFormatter(labelOnlyBase=False)
+
+
+def log_axes(ax, which="xy"):
+    """Put the `which` axes ("x", "y" or "xy") of `ax` on a log scale, with minor tick
+    labels that do not overlap (on every axes sharing them too: matplotlib resets the
+    formatters of shared axes when one changes scale). Returns `ax`."""
+    for name in which:
+        getattr(ax, f"set_{name}scale")("log")
+        shared = getattr(ax, f"get_shared_{name}_axes")().get_siblings(ax)
+        for a in shared:
+            getattr(a, f"{name}axis").set_minor_formatter(_sparse_log_formatter())
+    return ax
 
 
 def _ax(ax):
@@ -86,8 +144,7 @@ def plot_fits(comp, ax=None, extend=0.3):
                 label=f"{_MODEL_LABEL.get(f.name, f.name)} ($\\Delta$AIC "
                       f"{f.delta_aic:.1f})")
     _shade(ax, comp)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(_unit_label(comp, "R", "R"))
     ax.legend(fontsize=7, frameon=False)
@@ -111,7 +168,7 @@ def plot_residuals(comp, ax=None):
     ax.axhline(0, color="k", lw=0.6)
     for y in (-2, 2):
         ax.axhline(y, color="0.6", lw=0.5, ls=":")
-    ax.set_xscale("log")
+    log_axes(ax, "x")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(r"residual / $\sigma$" if comp.sigma is not None else "residual / rms")
     return ax
@@ -144,7 +201,7 @@ def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
         ax.annotate(f"{r:.3g}", (1.0, r), xycoords=("axes fraction", "data"), fontsize=7,
                     ha="right", va="bottom", color=c)
     _shade(ax, comp)
-    ax.set_xscale("log")
+    log_axes(ax, "x")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(r"$d\,\ln R \,/\, d\,\ln t$")
     return ax
@@ -183,8 +240,7 @@ def plot_collapse(collapse, ax=None):
     xx = np.logspace(np.log10(min(a.min() for a in collapse.x)),
                      np.log10(max(a.max() for a in collapse.x)), 200)
     ax.plot(xx, collapse.f(xx), "k-", lw=1.2, label="fitted f(x)")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(r"$t\,\Lambda^{3/2}$")
     ax.set_ylabel(r"$R\,t^{-1/3}$")
     ax.legend(fontsize=7, frameon=False)

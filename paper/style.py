@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from fitting.plotting import DPI, new_figure, save_figure
+from fitting.plotting import DPI, log_axes, new_figure, save_figure
 
 __all__ = ["new_figure", "axes_for", "save_figure", "DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR",
-           "shade_periodic", "guide", "loglog", "PERIODIC_NOTE", "T_LABEL", "tex"]
+           "shade_periodic", "guide", "loglog", "log_axes", "PERIODIC_NOTE", "T_LABEL", "tex"]
 
 COLORS = ["C0", "C1", "C2", "C4", "C5", "C6", "C7", "C8", "C9"]   # data curves
 REFERENCE_COLOR = "k"              # a reference data curve (simulation, Lambda = 0)
@@ -70,8 +70,7 @@ def guide(ax, t, y0, t0, slope, label, color="k", ls="--"):
 
 def loglog(ax, xlabel, ylabel, legend=True, **legend_kw):
     """Log-log axes with their labels and the figures' legend style."""
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if legend:

@@ -26,6 +26,7 @@ def test_tiny_figures_write_files_and_report(tmp_path):
     line = next(l for l in report.splitlines() if l.startswith("| BCK R0"))
     assert re.search(r"\d+\.\d+ ± \d", line), line
     assert re.search(r"late exponent alpha.*\| 0\.\d+ ± ", report)
+    assert_no_overlapping_tick_labels(tmp_path, [1, 3, 5])
 
 
 def test_the_papers_scene_is_defined_once_in_its_scene_file():
@@ -133,6 +134,7 @@ def test_draw_reads_only_the_saved_figure_data(tmp_path):
     out = FIGURES[2].draw(data, ax=axes[:, 0])
     assert out is fig and axes[0, 0].lines                 # drew into the given axes
     assert FIGURES[2].rows(data) == list(data.numbers.items())
+    assert_no_overlapping_tick_labels(tmp_path, [2])
 
 
 def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
@@ -146,6 +148,7 @@ def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
     again = run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True, reuse=True)
     assert all(o.ok and o.reused for o in again.values())
     assert again[3].data.numbers == first[3].data.numbers
+    assert_no_overlapping_tick_labels(tmp_path, [3, 6])
     # without figure data, reuse loads the saved ensembles (same scene hash) instead
     (tmp_path / "data" / "figure3.npz").unlink()
     third = run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
@@ -222,6 +225,7 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
     assert any(k.startswith("alpha_") for k in res[9].data.arrays)
     for n in (9, 10, 11, 12, 13):
         assert (tmp_path / "figures" / f"{FIGURES[n].name}.png").exists()
+    assert_no_overlapping_tick_labels(tmp_path, range(9, 14))
 
 
 @pytest.mark.bundled
@@ -542,3 +546,75 @@ def test_the_per_decade_row_covers_the_longest_runs():
     row = fig11._per_decade(short, 10 ** 7.5)
     assert row.split("; ")[-1].startswith("1e7:")
     assert fig11._per_decade(short, 5.0).startswith("n/a")
+
+
+def overlapping_tick_labels(fig):
+    """[(axis label, "x"/"y", text, text)] for every two tick labels of one axis of `fig`
+    whose rendered boxes overlap (only the ticks within the axis' view are drawn)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    found = []
+    for ax in fig.axes:
+        if not ax.axison:
+            continue
+        for name, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
+            lo, hi = sorted(axis.get_view_interval())
+            boxes = []
+            for lab in axis.get_ticklabels(which="both"):
+                loc = lab.get_position()[0 if name == "x" else 1]
+                if lab.get_visible() and lab.get_text() and \
+                        lo - 1e-9 * abs(lo) <= loc <= hi + 1e-9 * abs(hi):
+                    boxes.append((lab.get_text(), lab.get_window_extent(renderer)))
+            for i, (a, box_a) in enumerate(boxes):
+                for b, box_b in boxes[i + 1:]:
+                    if box_a.overlaps(box_b):
+                        found.append((axis.get_label_text(), name, a, b))
+    return found
+
+
+def drawn_tick_labels(axis):
+    lo, hi = sorted(axis.get_view_interval())
+    i = 0 if axis.axis_name == "x" else 1
+    return [lab.get_text() for lab in axis.get_ticklabels(which="both")
+            if lab.get_text() and lo <= lab.get_position()[i] <= hi]
+
+
+@pytest.mark.parametrize("width", [4.0, 13.0 / 3])
+@pytest.mark.parametrize("lo, hi", [(20.0, 700.0), (0.015, 0.12), (110.0, 315.0),
+                                    (8.0, 95.0), (60.0, 150.0), (1.5, 1e4), (3e-3, 0.4)])
+def test_log_axes_label_ticks_without_overlap(lo, hi, width):
+    """The axis spans where matplotlib's default minor labels touched on the figures'
+    panels ("3×10¹4×10¹": figures 6, 12 and 13 at quick scale) keep labels apart on
+    both axes, and still label at least two ticks."""
+    from fitting.plotting import log_axes, new_figure
+    fig, axes = new_figure(1, 1, figsize=(width, width * 0.9))
+    ax = log_axes(axes[0, 0], "xy")
+    ax.plot([lo, hi], [lo, hi])
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    assert overlapping_tick_labels(fig) == []
+    fig.canvas.draw()
+    assert len(drawn_tick_labels(ax.xaxis)) >= 2 and len(drawn_tick_labels(ax.yaxis)) >= 2
+
+
+def test_every_figure_draws_without_overlapping_tick_labels(tmp_path):
+    """Every figure drawn from its saved figure data: no two tick labels of an axis
+    overlap. Figures 4, 7 and 8 here at the tiny scale, the other tiny ones in the tests
+    that already make them (figures 1-3, 5, 6 and 9-13), figures 9-13 also from the
+    bundled paper-scale ensembles (--reuse: nothing runs)."""
+    res = run_figures([4, 7, 8], scale="tiny", out=tmp_path / "tiny", quiet=True)
+    late = run_figures(list(range(9, 14)), scale="paper", out=tmp_path / "paper",
+                       quiet=True, reuse=True)
+    assert all(o.ok for o in (*res.values(), *late.values()))
+    assert not any(o.data.cost.get("run") for o in late.values())
+    for n in (4, 7, 8):
+        assert_no_overlapping_tick_labels(tmp_path / "tiny", [n])
+    assert_no_overlapping_tick_labels(tmp_path / "paper", range(9, 14))
+
+
+def assert_no_overlapping_tick_labels(out, figures):
+    """Figures `figures`, drawn from their figure data in OUT/data, have no two tick labels
+    of one axis that overlap."""
+    for n in figures:
+        data = FigureData.load(out / "data" / f"figure{n}.npz")
+        assert overlapping_tick_labels(FIGURES[n].draw(data)) == [], n

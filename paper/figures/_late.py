@@ -9,6 +9,7 @@ from shockbase.errors import InputError
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import PERIODIC_FRACTION, fmt
+from ..style import log_axes
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
@@ -181,7 +182,7 @@ def draw_slopes(ax, A, curves, prefix, colors, guides, ylabel):
                     lw=1, capsize=2, color=colors[i % len(colors)], label=c["label"])
     for value, label, color in guides:
         ax.axhline(value, color=color, lw=1, ls="--", label=label)
-    ax.set_xscale("log")
+    log_axes(ax, "x")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=6, frameon=False)
 

@@ -10,7 +10,7 @@ import numpy as np
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import Figure, FigureData, fmt
-from ..style import COLORS, T_LABEL, axes_for
+from ..style import COLORS, T_LABEL, axes_for, log_axes
 from . import _late
 from .fig9 import FIGURE as FIG9
 
@@ -91,8 +91,7 @@ class Budget2DFigure(Figure):
         ax1.plot(t, A[f"P_{k}"] - A[f"P0_{k}"], "k-", lw=2, label=r"$P - P_0$")
         for i, f in enumerate(TERMS):
             ax1.plot(t, A[f"{f}_{k}"], "-", color=COLORS[i], lw=1.2, label=LABELS[f])
-        ax1.set_xscale("log")
-        ax1.set_yscale("log")
+        log_axes(ax1, "xy")
         ax1.set_ylim(bottom=1e-3)
         ax1.set_xlabel(T_LABEL)
         ax1.set_ylabel(r"accumulated terms of $P_r$ ($m\,v_0$)")
@@ -105,7 +104,7 @@ class Budget2DFigure(Figure):
             with np.errstate(invalid="ignore", divide="ignore"):
                 ax2.plot(tm, np.diff(A[f"{f}_{k}"]) / dP, "-", color=COLORS[i], lw=1.2,
                          label=LABELS[f])
-        ax2.set_xscale("log")
+        log_axes(ax2, "x")
         ax2.set_ylim(-0.1, 1.1)
         ax2.set_xlabel(T_LABEL)
         ax2.set_ylabel("share of dP between samples")
@@ -116,8 +115,7 @@ class Budget2DFigure(Figure):
             kk = c["key"]
             ax3.plot(A[f"t_{kk}"], A[f"energy_core_R2_{kk}"], "-", color=COLORS[i], lw=1.2,
                      label=c["label"])
-        ax3.set_xscale("log")
-        ax3.set_yscale("log")
+        log_axes(ax3, "xy")
         ax3.set_xlabel(T_LABEL)
         ax3.set_ylabel(r"$E_{core}\,R^2$ ($m\,v_0^2$ diameters$^2$)")
         ax3.set_title("adiabatic core: constant", fontsize=8)

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..figure import Figure, FigureData, Variant, fmt
-from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
+from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, log_axes
 from . import _late
 
 # at paper scale, each schedule in a box whose front stays below 0.4 L to its t_end
@@ -207,11 +207,10 @@ class HoppingLongFigure(Figure):
                          label="moving")
             axes[2].plot(A[f"t_{k}"], A[f"r_rel_{k}"], "o-", ms=2, color=COLORS[i], lw=1,
                          label=c["label"])
-        axes[1].set_xscale("log")
-        axes[1].set_yscale("log")
+        log_axes(axes[1], "xy")
         axes[1].set_ylabel("particles")
         axes[1].legend(fontsize=6, frameon=False)
-        axes[2].set_xscale("log")
+        log_axes(axes[2], "x")
         axes[2].set_ylabel(r"radius at removal / $R_{front}$")
         axes[2].legend(fontsize=6, frameon=False)
         for a in axes:

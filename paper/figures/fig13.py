@@ -17,7 +17,7 @@ import numpy as np
 from theory.sedov import blast_prefactor, blast_profile
 
 from ..figure import Figure, FigureData, Variant, fmt
-from ..style import COLORS, T_LABEL, axes_for
+from ..style import COLORS, T_LABEL, axes_for, log_axes
 from . import _late
 
 
@@ -150,11 +150,11 @@ class ElasticBlastFigure(Figure):
             if c.get("xi_hydro") is not None:      # absent in data saved before it was added
                 ax2.axhline(c["xi_hydro"], color=COLORS[i], lw=0.8, ls="-.",
                             label=f"{c['label']}: hydrodynamic (ours)")
-        ax1.set_xscale("log")
+        log_axes(ax1, "x")
         ax1.set_xlabel(T_LABEL)
         ax1.set_ylabel("local exponent (lines: exact)")
         ax1.legend(fontsize=5, frameon=False, ncol=2)
-        ax2.set_xscale("log")
+        log_axes(ax2, "x")
         ax2.set_xlabel(T_LABEL)
         ax2.set_ylabel(r"$\xi = R\,/\,(E t^2/\rho)^{1/(d+2)}$")
         ax2.legend(fontsize=6, frameon=False)

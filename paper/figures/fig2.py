@@ -9,7 +9,8 @@ from .. import fits
 from ..figure import (PERIODIC_FRACTION, PERIODIC_MARK_NOTE, Figure, FigureData, Variant,
                       clean_end, ensemble_t_periodic, fmt, mark_periodic, not_clean,
                       periodic_text)
-from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, guide, shade_periodic, tex
+from ..style import (COLORS, GUIDE_COLOR, T_LABEL, axes_for, guide, log_axes,
+                     shade_periodic, tex)
 
 
 class RadialMomentumFigure(Figure):
@@ -105,11 +106,10 @@ class RadialMomentumFigure(Figure):
             if c["elastic"]:
                 kk = len(t) // 2
                 guide(ax, t, p[kk], t[kk], 0.5, r"$\sqrt{t}$", color=GUIDE_COLOR["1/2"])
-        ax.set_xscale("log")
-        ax.set_yscale("log")
+        log_axes(ax, "xy")
         ax.set_ylabel(r"radial momentum $P$ ($m\,v_0$)")
         ax.legend(fontsize=7, frameon=False)
-        ax2.set_xscale("log")
+        log_axes(ax2, "x")
         ax2.set_xlabel(T_LABEL)
         ax2.set_ylabel(r"$\delta$-rule share of collisions")
         tp = data.info["t_periodic"]

@@ -13,7 +13,7 @@ from ..figure import (PERIODIC_FRACTION, PERIODIC_MARK_NOTE, Figure, FigureData,
 # PERIODIC_FRACTION box (the row's key, unchanged since 0.1)
 LATE_NR = ("late N R (mean ± sd over the decade before the front passes "
            f"{PERIODIC_FRACTION} box, or the run's last)")
-from ..style import COLORS, T_LABEL, axes_for, shade_periodic, tex
+from ..style import COLORS, T_LABEL, axes_for, log_axes, shade_periodic, tex
 
 
 class CollisionsFigure(Figure):
@@ -73,8 +73,7 @@ class CollisionsFigure(Figure):
             for a, y in ((ax, A[f"N_{k}"]), (ax2, A[f"NR_{k}"])):
                 mark_periodic(a, t, y, c["t_periodic"], COLORS[i])
         for a in (ax, ax2):
-            a.set_xscale("log")
-            a.set_yscale("log")
+            log_axes(a, "xy")
             shade_periodic(a, data.info["t_periodic"], label=a is ax2)
         ax.set_ylabel("$N(t)$: collisions per particle\nper diameter of front travel")
         ax.legend(fontsize=7, frameon=False, loc="best")
