@@ -618,3 +618,26 @@ def assert_no_overlapping_tick_labels(out, figures):
     for n in figures:
         data = FigureData.load(out / "data" / f"figure{n}.npz")
         assert overlapping_tick_labels(FIGURES[n].draw(data)) == [], n
+
+
+def test_a_curve_hidden_by_another_is_drawn_dashed_and_named_in_the_legend():
+    """Figure 12 at quick scale: delta = 1e-4 and 1e-5 give the same exponents (the floor
+    is not reached), and one curve hid the other without a word."""
+    from fitting.plotting import new_figure
+    from paper.figures import _late
+    t = np.array([10.0, 31.6, 100.0])
+    a = {"a_x_t": t, "a_x_slope": np.array([0.27, 0.24, 0.23]), "a_x_err": np.full(3, 0.01)}
+    a.update({"a_y_t": t, "a_y_slope": a["a_x_slope"] + 4e-5, "a_y_err": np.full(3, 0.01),
+              "a_z_t": t, "a_z_slope": a["a_x_slope"] + 0.006, "a_z_err": np.full(3, 0.01)})
+    curves = [{"key": "x", "label": "delta = 1e-4"}, {"key": "y", "label": "delta = 1e-5"},
+              {"key": "z", "label": "delta = 1e-6"}]
+    assert [_late.coincides_with(a, curves, "a", i) for i in range(3)] == \
+        [None, "delta = 1e-4", None]
+    fig, axes = new_figure()
+    _late.draw_slopes(axes[0, 0], a, curves, "a", ["C0", "C1", "C2"], [], "alpha")
+    texts = [x.get_text() for x in axes[0, 0].get_legend().get_texts()]
+    assert texts == [r"$\delta = 10^{-4}$",
+                     r"$\delta = 10^{-5}$ (on $\delta = 10^{-4}$: they coincide)",
+                     r"$\delta = 10^{-6}$"]
+    lines = [c.lines[0] for c in axes[0, 0].containers]
+    assert [ln.get_linestyle() for ln in lines] == ["-", "--", "-"]

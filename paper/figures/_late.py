@@ -9,7 +9,7 @@ from shockbase.errors import InputError
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import PERIODIC_FRACTION, fmt
-from ..style import log_axes
+from ..style import log_axes, tex
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
@@ -171,15 +171,52 @@ def slope_columns(figure, data):
     return {k: v for k, v in data.arrays.items() if k.startswith(("alpha", "beta"))}
 
 
+# curves closer than this many of their smallest error bar, or this share of the panel's
+# range (a marker is about 1 % of it), hide each other
+COINCIDE = 0.25
+COINCIDE_SPAN = 0.01
+
+
+def coincides_with(A, curves, prefix, i):
+    """The label of the first curve before curves[i] whose local exponents `prefix` lie on
+    those of curves[i] (same windows, every difference below COINCIDE times the smallest
+    error bar of either or COINCIDE_SPAN of the range of all the curves: drawn, one would
+    hide the other), or None."""
+    drawn = [np.asarray(A[f"{prefix}_{c['key']}_slope"]) for c in curves
+             if f"{prefix}_{c['key']}_slope" in A]
+    drawn = np.concatenate(drawn) if drawn else np.zeros(1)
+    drawn = drawn[np.isfinite(drawn)]
+    span = COINCIDE_SPAN * np.ptp(drawn) if drawn.size else 0.0
+    k = f"{prefix}_{curves[i]['key']}"
+    for c in curves[:i]:
+        o = f"{prefix}_{c['key']}"
+        if f"{o}_t" not in A or len(A[f"{o}_t"]) != len(A[f"{k}_t"]) or \
+                not np.allclose(A[f"{o}_t"], A[f"{k}_t"]):
+            continue
+        err = np.concatenate([A[f"{k}_err"], A[f"{o}_err"]])
+        err = err[np.isfinite(err)]
+        tol = max(COINCIDE * err.min() if err.size else 0.0, span)
+        if len(A[f"{k}_t"]) and np.all(np.abs(A[f"{o}_slope"] - A[f"{k}_slope"]) <= tol):
+            return c["label"]
+    return None
+
+
 def draw_slopes(ax, A, curves, prefix, colors, guides, ylabel):
-    """Local exponents with error bars, one curve per variant, and horizontal guides
-    [(value, label, colour)]."""
+    """Local exponents with error bars, one curve per variant (labels as mathtext), and
+    horizontal guides [(value, label, colour)]. A curve that lies on an earlier one
+    (:func:`coincides_with`) is drawn dashed with open markers, and its legend entry says
+    so."""
     for i, c in enumerate(curves):
         k = f"{prefix}_{c['key']}"
         if f"{k}_t" not in A or not len(A[f"{k}_t"]):
             continue
-        ax.errorbar(A[f"{k}_t"], A[f"{k}_slope"], yerr=A[f"{k}_err"], fmt="o-", ms=3,
-                    lw=1, capsize=2, color=colors[i % len(colors)], label=c["label"])
+        label, style = tex(c["label"]), {"fmt": "o-"}
+        same = coincides_with(A, curves, prefix, i)
+        if same is not None:
+            label += f" (on {tex(same)}: they coincide)"
+            style = {"fmt": "s--", "mfc": "none", "zorder": 3}
+        ax.errorbar(A[f"{k}_t"], A[f"{k}_slope"], yerr=A[f"{k}_err"], ms=3,
+                    lw=1, capsize=2, color=colors[i % len(colors)], label=label, **style)
     for value, label, color in guides:
         ax.axhline(value, color=color, lw=1, ls="--", label=label)
     log_axes(ax, "x")
