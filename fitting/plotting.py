@@ -6,6 +6,7 @@ Figure (Agg canvas, no pyplot state, never shown) is made.  Reference lines of s
 """
 from __future__ import annotations
 
+import re
 import textwrap
 from pathlib import Path
 
@@ -112,8 +113,13 @@ def _ax(ax):
 
 
 def _unit_label(comp, column, symbol):
-    """Axis label with the unit from the curve's sidecar, e.g. "$t$ [t_s]"."""
-    unit = (comp.meta.get("units") or {}).get(column)
+    """Axis label as mathtext with the unit from the curve's sidecar: a named unit
+    ("t_c = 1/(v0 n^(1/d))", "t_s") as the ratio "$t\\,/\\,t_c$", any other unit
+    after the symbol, "$R$ [particle diameters]"."""
+    unit = str((comp.meta.get("units") or {}).get(column) or "").strip()
+    name = re.fullmatch(r"([A-Za-z]+(?:_\w+)?)(?:\s*=.*)?", unit)
+    if name:
+        return f"${symbol}\\,/\\,{name.group(1)}$"
     return f"${symbol}$" + (f" [{unit}]" if unit else "")
 
 

@@ -292,7 +292,18 @@ class Figure:
         return data.arrays
 
     def rows(self, data: FigureData) -> list:
-        return [(k, v) for k, v in data.numbers.items()]
+        """[(name, value)] of the report. Below the paper scale, a row whose name gives the
+        paper's value ("(paper 3/2)", "(paper 10.30 ± 0.21)") and whose value differs from
+        it (:func:`differs_from_paper`) says that it is a small-scale number."""
+        out = []
+        for k, v in data.numbers.items():
+            if data.scale != "paper" and isinstance(v, str):
+                paper = differs_from_paper(k, v)
+                if paper is not None:
+                    v = (f"{v} ({data.scale} scale; the paper gives {paper}: small boxes "
+                         "and short times, see --scale paper)")
+            out.append((k, v))
+        return out
 
     # ---- the pipeline ---------------------------------------------------------------
     def make(self, ctx: Context) -> FigureData:
@@ -318,6 +329,26 @@ class Figure:
         write_csv(ctx.figdir / f"{self.name}.csv", self.csv_columns(data),
                   data.info.get("csv_comment", ""))
         return data
+
+
+PAPER_VALUE = re.compile(r"\(paper ([-+]?\d+(?:\.\d+)?(?:/\d+)?)(?: ± (\d+(?:\.\d+)?))?\)")
+ROW_VALUE = re.compile(r"\s*([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)(?: ± (\d+(?:\.\d+)?(?:e[-+]?\d+)?))?")
+
+
+def differs_from_paper(name: str, value: str):
+    """The paper's value (text, as in `name`: "(paper -3/2)", "(paper 35.79 ± 2.35)") when
+    the number `value` starts with differs from it by more than twice the errors of
+    both combined and by more than 5 %; None when it agrees, or either is not a number
+    (e.g. "(paper 0.18 with hopping)": a comparison, not the same quantity)."""
+    m, r = PAPER_VALUE.search(name), ROW_VALUE.match(value)
+    if m is None or r is None:
+        return None
+    num, den = (m.group(1).split("/") + ["1"])[:2]
+    want, got = float(num) / float(den), float(r.group(1))
+    err = math.hypot(float(m.group(2) or 0), float(r.group(2) or 0))
+    if abs(got - want) > max(2 * err, 0.05 * abs(want)):
+        return m.group(1) + (f" ± {m.group(2)}" if m.group(2) else "")
+    return None
 
 
 def bundled_ensemble_path(key: str):

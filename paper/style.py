@@ -7,7 +7,7 @@ import numpy as np
 from fitting.plotting import DPI, log_axes, new_figure, save_figure
 
 __all__ = ["new_figure", "axes_for", "save_figure", "DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR",
-           "shade_periodic", "guide", "loglog", "log_axes", "PERIODIC_NOTE", "T_LABEL", "tex"]
+           "shade_periodic", "guide", "loglog", "log_axes", "PERIODIC_NOTE", "T_LABEL", "tex", "tex_number"]
 
 COLORS = ["C0", "C1", "C2", "C4", "C5", "C6", "C7", "C8", "C9"]   # data curves
 REFERENCE_COLOR = "k"              # a reference data curve (simulation, Lambda = 0)
@@ -46,6 +46,16 @@ def tex(label: str) -> str:
         val = f"10^{{{int(e.group(1))}}}" if e else val
         parts.append(f"${_GREEK.get(name, name)} = {val}${rest}")
     return ", ".join(parts)
+
+
+def tex_number(v: float, digits: int = 3) -> str:
+    """`v` to `digits` significant digits as mathtext without the dollars: 1000 ->
+    "10^{3}", 2.5e4 -> "2.5\\times10^{4}", 31.6 -> "31.6" (never "1e+03")."""
+    text = f"{v:.{digits}g}"
+    if "e" not in text:
+        return text
+    mant, exp = text.split("e")
+    return (f"{mant}\\times" if mant != "1" else "") + f"10^{{{int(exp)}}}"
 
 
 def shade_periodic(ax, t_periodic, label=True):

@@ -641,3 +641,45 @@ def test_a_curve_hidden_by_another_is_drawn_dashed_and_named_in_the_legend():
                      r"$\delta = 10^{-6}$"]
     lines = [c.lines[0] for c in axes[0, 0].containers]
     assert [ln.get_linestyle() for ln in lines] == ["-", "--", "-"]
+
+
+def test_rows_below_the_paper_scale_that_differ_from_the_paper_say_so():
+    """The quick scale's -1.18 against the paper's -3/2 (figure 6) is marked as a
+    quick-scale number; one that agrees, or a row that only compares, is left alone."""
+    numbers = {"slope of ln t_x vs ln Lambda (paper -3/2)": "-1.18",
+               "collapse exponent (paper 3/2)": "0.991 (spread 0.028)",
+               "BCK R0 (paper 10.30 ± 0.21)": "10.6 ± 0.3",
+               "BCK t0 (paper 35.79 ± 2.35)": "26.2 ± 3.7",
+               "late exponent (paper 0.18 with hopping)": "0.341 ± 0.0018",
+               "periodic": "no"}
+    rows = dict(FIGURES[6].rows(FigureData(6, "quick", {}, numbers, {}, {}, {})))
+    for k in ("slope of ln t_x vs ln Lambda (paper -3/2)", "collapse exponent (paper 3/2)",
+              "BCK t0 (paper 35.79 ± 2.35)"):
+        assert rows[k].startswith(numbers[k] + " (quick scale; the paper gives "), k
+    assert "the paper gives 3/2" in rows["collapse exponent (paper 3/2)"]
+    for k in ("BCK R0 (paper 10.30 ± 0.21)", "late exponent (paper 0.18 with hopping)",
+              "periodic"):
+        assert rows[k] == numbers[k], k
+    assert FIGURES[6].rows(FigureData(6, "paper", {}, numbers, {}, {}, {})) == \
+        list(numbers.items())
+
+
+def test_labels_are_mathtext_not_raw_numbers():
+    """Snapshot titles read t = 10^3 t_c (not 1e+03), a fit's time axis t / t_c (not the
+    raw unit text "t [t_c = 1/(v0 n^(1/d))]")."""
+    from types import SimpleNamespace
+
+    from fitting.plotting import _unit_label
+    from paper.figures import _snapshots
+    from paper.style import tex_number
+    assert [tex_number(v) for v in (1e3, 2.5e4, 31.6, 1e-5)] == \
+        ["10^{3}", r"2.5\times10^{4}", "31.6", "10^{-5}"]
+    comp = SimpleNamespace(meta={"units": {"t": "t_c = 1/(v0 n^(1/d))", "R": "particle diameters"}})
+    assert _unit_label(comp, "t", "t") == r"$t\,/\,t_c$"
+    assert _unit_label(comp, "R", "R") == "$R$ [particle diameters]"
+    assert _unit_label(SimpleNamespace(meta={}), "t", "t") == "$t$"
+    x = np.random.default_rng(0).uniform(0, 10, (20, 2))
+    arrays = {"snap0_t": np.array(1e3), "snap0_x": x, "snap0_hi": np.zeros(20, bool)}
+    fig = _snapshots.draw(arrays, {"box": 10.0, "front_over_box": [None],
+                                   "labels": ["at rest", "moving"], "periodic_fraction": 0.4})
+    assert fig.axes[0].get_title() == r"(a) $t = 10^{3}\,t_c$"

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..style import PERIODIC_NOTE, new_figure
+from ..style import PERIODIC_NOTE, new_figure, tex_number
 
 
 def pack(snaps, highlight):
@@ -64,7 +64,7 @@ def draw(arrays, info, ax=None):
         a.set_aspect("equal")
         a.set_xlabel(r"$x$ (diameters)", fontsize=7)
         a.set_ylabel(r"$y$ (diameters)", fontsize=7)
-        title = f"({'abcdefgh'[i]}) $t$ = {t:.3g} $t_c$"
+        title = f"({'abcdefgh'[i]}) $t = {tex_number(t)}\\,t_c$"
         if ratio[i] is not None and ratio[i] > info["periodic_fraction"]:
             title += f"\n{PERIODIC_NOTE}"
         a.set_title(title, fontsize=8)

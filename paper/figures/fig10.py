@@ -10,7 +10,7 @@ import numpy as np
 from sim.observables import BUDGET_FIELDS
 
 from ..figure import Figure, FigureData, fmt
-from ..style import COLORS, T_LABEL, axes_for, log_axes
+from ..style import COLORS, T_LABEL, axes_for, log_axes, tex
 from . import _late
 from .fig9 import FIGURE as FIG9
 
@@ -96,7 +96,7 @@ class Budget2DFigure(Figure):
         ax1.set_xlabel(T_LABEL)
         ax1.set_ylabel(r"accumulated terms of $P_r$ ($m\,v_0$)")
         ax1.legend(fontsize=6, frameon=False)
-        ax1.set_title(f"{label}: what P(t) - P(0) is made of", fontsize=8)
+        ax1.set_title(f"{tex(label)}: what $P(t) - P(0)$ is made of", fontsize=8)
         P = A[f"P_{k}"]
         tm = np.sqrt(t[1:] * t[:-1])
         dP = np.diff(P)
@@ -114,7 +114,7 @@ class Budget2DFigure(Figure):
         for i, c in enumerate(info["curves"]):
             kk = c["key"]
             ax3.plot(A[f"t_{kk}"], A[f"energy_core_R2_{kk}"], "-", color=COLORS[i], lw=1.2,
-                     label=c["label"])
+                     label=tex(c["label"]))
         log_axes(ax3, "xy")
         ax3.set_xlabel(T_LABEL)
         ax3.set_ylabel(r"$E_{core}\,R^2$ ($m\,v_0^2$ diameters$^2$)")

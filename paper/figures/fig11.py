@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..figure import Figure, FigureData, Variant, fmt
-from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, log_axes
+from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, log_axes, tex
 from . import _late
 
 # at paper scale, each schedule in a box whose front stays below 0.4 L to its t_end
@@ -197,16 +197,16 @@ class HoppingLongFigure(Figure):
         for i, c in enumerate(cs):
             if c.get("t_delta"):
                 axes[0].axvline(c["t_delta"], color=COLORS[i], ls=":", lw=0.9)
-        axes[0].set_title("hopping, kappa = 0.2 (dotted: t_delta, where the front's speed "
-                          f"falls below {_late.DELTA_FACTOR:g} delta)", fontsize=8)
+        axes[0].set_title(r"hopping, $\kappa = 0.2$ (dotted: $t_\delta$, where the front's speed "
+                          rf"falls below {_late.DELTA_FACTOR:g} $\delta$)", fontsize=8)
         for i, c in enumerate(cs):
             k = c["key"]
             axes[1].plot(A[f"t_{k}"], A[f"removed_{k}"], "-", color=COLORS[i], lw=1.2,
-                         label=f"{c['label']}: removed")
+                         label=f"{tex(c['label'])}: removed")
             axes[1].plot(A[f"t_{k}"], A[f"moving_{k}"], ":", color=COLORS[i], lw=1.2,
                          label="moving")
             axes[2].plot(A[f"t_{k}"], A[f"r_rel_{k}"], "o-", ms=2, color=COLORS[i], lw=1,
-                         label=c["label"])
+                         label=tex(c["label"]))
         log_axes(axes[1], "xy")
         axes[1].set_ylabel("particles")
         axes[1].legend(fontsize=6, frameon=False)

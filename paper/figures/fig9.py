@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..figure import Figure, FigureData, Variant, fmt
-from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
+from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for, tex
 from . import _late
 
 BIG = {"box": 3500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 57}
@@ -137,7 +137,7 @@ class Late2DFigure(Figure):
             if ok.any():
                 ax3.errorbar(np.log(t[ok]), 1 / b[ok], yerr=e[ok] / b[ok] ** 2, fmt="o-",
                              ms=3, lw=1, capsize=2, color=COLORS[i % len(COLORS)],
-                             label=c["label"])
+                             label=tex(c["label"]))
         if ax3.lines:
             x = np.array(ax3.get_xlim())
             y0 = np.nanmean([ln.get_ydata()[0] for ln in ax3.lines]) if ax3.lines else 0
