@@ -133,7 +133,9 @@ def test_draw_reads_only_the_saved_figure_data(tmp_path):
     fig, axes = new_figure(2, 1)
     out = FIGURES[2].draw(data, ax=axes[:, 0])
     assert out is fig and axes[0, 0].lines                 # drew into the given axes
-    assert FIGURES[2].rows(data) == list(data.numbers.items())
+    rows = FIGURES[2].rows(data)          # the numbers, marked where they differ from the paper
+    assert [k for k, _ in rows] == list(data.numbers)
+    assert all(str(v).startswith(str(data.numbers[k])) for k, v in rows)
     assert_no_overlapping_tick_labels(tmp_path, [2])
 
 
