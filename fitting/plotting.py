@@ -115,11 +115,11 @@ def _ax(ax):
 def _unit_label(comp, column, symbol):
     """Axis label as mathtext with the unit from the curve's sidecar: a named unit
     ("t_c = 1/(v0 n^(1/d))", "t_s") as the ratio "$t\\,/\\,t_c$", any other unit
-    after the symbol, "$R$ [particle diameters]"."""
+    after the symbol: "$R$ [particle diameters]", "$t$ [s]"."""
     unit = str((comp.meta.get("units") or {}).get(column) or "").strip()
-    name = re.fullmatch(r"([A-Za-z]+(?:_\w+)?)(?:\s*=.*)?", unit)
+    name = re.fullmatch(r"([A-Za-z]+_\w+)(?:\s*=.*)?|([A-Za-z]\w*)\s*=.*", unit)
     if name:
-        return f"${symbol}\\,/\\,{name.group(1)}$"
+        return f"${symbol}\\,/\\,{name.group(1) or name.group(2)}$"
     return f"${symbol}$" + (f" [{unit}]" if unit else "")
 
 

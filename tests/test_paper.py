@@ -680,6 +680,8 @@ def test_labels_are_mathtext_not_raw_numbers():
     assert _unit_label(comp, "t", "t") == r"$t\,/\,t_c$"
     assert _unit_label(comp, "R", "R") == "$R$ [particle diameters]"
     assert _unit_label(SimpleNamespace(meta={}), "t", "t") == "$t$"
+    assert _unit_label(SimpleNamespace(meta={"units": {"t": "t_s"}}), "t", "t") == r"$t\,/\,t_s$"
+    assert _unit_label(SimpleNamespace(meta={"units": {"t": "s"}}), "t", "t") == "$t$ [s]"
     x = np.random.default_rng(0).uniform(0, 10, (20, 2))
     arrays = {"snap0_t": np.array(1e3), "snap0_x": x, "snap0_hi": np.zeros(20, bool)}
     fig = _snapshots.draw(arrays, {"box": 10.0, "front_over_box": [None],
