@@ -7,14 +7,15 @@ are the toolkit's one style, :mod:`shockbase.plotstyle` (re-exported here).
 """
 from __future__ import annotations
 
+import re
 import textwrap
 
 import numpy as np
 
 from shockbase.plotstyle import COLORS as _COLORS
-from shockbase.plotstyle import DPI, guide_color, new_figure, save_figure
+from shockbase.plotstyle import DPI, guide_color, log_axes, new_figure, save_figure
 
-__all__ = ["new_figure", "save_figure", "DPI", "plot_fits", "plot_residuals",
+__all__ = ["new_figure", "save_figure", "DPI", "log_axes", "plot_fits", "plot_residuals",
            "plot_local_slope", "plot_comparison", "save_comparison_figure", "plot_collapse"]
 
 # model names as mathtext in legends
@@ -31,8 +32,13 @@ def _ax(ax):
 
 
 def _unit_label(comp, column, symbol):
-    """Axis label with the unit from the curve's sidecar, e.g. "$t$ [t_s]"."""
-    unit = (comp.meta.get("units") or {}).get(column)
+    """Axis label as mathtext with the unit from the curve's sidecar: a named unit
+    ("t_c = 1/(v0 n^(1/d))", "t_s") as the ratio "$t\\,/\\,t_c$", any other unit
+    after the symbol: "$R$ [particle diameters]", "$t$ [s]"."""
+    unit = str((comp.meta.get("units") or {}).get(column) or "").strip()
+    name = re.fullmatch(r"([A-Za-z]+_\w+)(?:\s*=.*)?|([A-Za-z]\w*)\s*=.*", unit)
+    if name:
+        return f"${symbol}\\,/\\,{name.group(1) or name.group(2)}$"
     return f"${symbol}$" + (f" [{unit}]" if unit else "")
 
 
@@ -63,8 +69,7 @@ def plot_fits(comp, ax=None, extend=0.3):
                 label=f"{_MODEL_LABEL.get(f.name, f.name)} ($\\Delta$AIC "
                       f"{f.delta_aic:.1f})")
     _shade(ax, comp)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(_unit_label(comp, "R", "R"))
     ax.legend(fontsize=7, frameon=False)
@@ -88,7 +93,7 @@ def plot_residuals(comp, ax=None):
     ax.axhline(0, color="k", lw=0.6)
     for y in (-2, 2):
         ax.axhline(y, color="0.6", lw=0.5, ls=":")
-    ax.set_xscale("log")
+    log_axes(ax, "x")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(r"residual / $\sigma$" if comp.sigma is not None else "residual / rms")
     return ax
@@ -123,7 +128,7 @@ def plot_local_slope(comp, ax=None, refs=(1.0 / 3.0, 0.18)):
         ax.annotate(f"{r:.3g}", (1.0, r), xycoords=("axes fraction", "data"), fontsize=7,
                     ha="right", va="bottom", color=c)
     _shade(ax, comp)
-    ax.set_xscale("log")
+    log_axes(ax, "x")
     ax.set_xlabel(_unit_label(comp, "t", "t"))
     ax.set_ylabel(r"$d\,\ln R \,/\, d\,\ln t$")
     return ax
@@ -162,8 +167,7 @@ def plot_collapse(collapse, ax=None):
     xx = np.logspace(np.log10(min(a.min() for a in collapse.x)),
                      np.log10(max(a.max() for a in collapse.x)), 200)
     ax.plot(xx, collapse.f(xx), "k-", lw=1.2, label="fitted f(x)")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(r"$t\,\Lambda^{3/2}$")
     ax.set_ylabel(r"$R\,t^{-1/3}$")
     ax.legend(fontsize=7, frameon=False)

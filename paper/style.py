@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 
 from shockbase.plotstyle import (COLORS, DPI, GUIDE_COLOR, REFERENCE_COLOR, guide_color,
-                                 new_figure, save_figure)
+                                 log_axes, new_figure, save_figure)
 
 __all__ = ["new_figure", "axes_for", "save_figure", "DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR",
-           "guide_color", "shade_periodic", "guide", "loglog", "PERIODIC_NOTE", "T_LABEL", "tex"]
+           "guide_color", "shade_periodic", "guide", "loglog", "log_axes", "PERIODIC_NOTE",
+           "T_LABEL", "tex", "tex_number"]
 
 PERIODIC_NOTE = "disturbance nears its periodic images"
 T_LABEL = r"$t\,/\,t_c$"
@@ -46,6 +47,16 @@ def tex(label: str) -> str:
     return ", ".join(parts)
 
 
+def tex_number(v: float, digits: int = 3) -> str:
+    """`v` to `digits` significant digits as mathtext without the dollars: 1000 ->
+    "10^{3}", 2.5e4 -> "2.5\\times10^{4}", 31.6 -> "31.6" (never "1e+03")."""
+    text = f"{v:.{digits}g}"
+    if "e" not in text:
+        return text
+    mant, exp = text.split("e")
+    return (f"{mant}\\times" if mant != "1" else "") + f"10^{{{int(exp)}}}"
+
+
 def shade_periodic(ax, t_periodic, label=True):
     """Shade t >= t_periodic: the front is closer than ~0.1 box to its periodic images."""
     if t_periodic is None or not np.isfinite(t_periodic):
@@ -70,8 +81,7 @@ def guide(ax, t, y0, t0, slope, label, color=None, ls="--"):
 
 def loglog(ax, xlabel, ylabel, legend=True, **legend_kw):
     """Log-log axes with their labels and the figures' legend style."""
-    ax.set_xscale("log")
-    ax.set_yscale("log")
+    log_axes(ax, "xy")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if legend:

@@ -16,9 +16,11 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .files import atomic_path
 
-__all__ = ["DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR", "guide_color",
+__all__ = ["DPI", "COLORS", "REFERENCE_COLOR", "GUIDE_COLOR", "guide_color", "log_axes",
            "new_figure", "save_figure"]
 
 DPI = 150     # every PNG the toolkit writes (fits and paper figures)
@@ -66,3 +68,59 @@ def save_figure(fig, stem) -> dict:
             fig.savefig(tmp, dpi=DPI, format=ext)
         out[ext] = p
     return out
+
+
+# a minor label "5×10^{-2}" is about 4.3 em wide and 1.2 em high: labels closer than
+# this (centre to centre, in em of the tick labels' size) would touch
+_LABEL_SPACING_EM = {"x": 5.0, "y": 1.8}
+# the coefficients k of k×10^n that may be labelled, densest first
+_SUBLABELS = ((1, 2, 3, 4, 5, 6, 7, 8, 9), (1, 2, 3, 4, 5, 6, 8), (1, 2, 3, 5), (1, 2, 5),
+              (1, 3), (1,))
+
+
+def _sparse_log_formatter():
+    """Minor tick labels of a log axis that never crowd: matplotlib's default labels
+    2, 3, 4 and 6 ×10^n on an axis with at most one decade tick, which touch on a panel
+    a few inches wide ("3×10¹4×10¹"); this one labels the densest of :data:`_SUBLABELS`
+    whose closest labels (decade ticks included) are :data:`_LABEL_SPACING_EM` apart at
+    the axis' length and tick-label size when it is drawn."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class SparseLogFormatter(LogFormatterSciNotation):
+        def set_locs(self, locs=None):
+            super().set_locs(locs)
+            if not self._sublabels or self._sublabels == {1} or self._base != 10:
+                return
+            lo, hi = sorted(self.axis.get_view_interval())
+            if not (lo > 0 and math.isfinite(hi) and hi > lo):
+                return
+            horizontal = self.axis.axis_name == "x"
+            box = self.axis.axes.bbox
+            length = box.width if horizontal else box.height      # display pixels
+            ticks = self.axis.get_major_ticks(1)
+            size = ticks[0].label1.get_fontsize() if ticks else 10.0
+            em = size * self.axis.axes.figure.dpi / 72.0
+            need = _LABEL_SPACING_EM["x" if horizontal else "y"] * em
+            per_decade = length / math.log10(hi / lo)
+            for subs in _SUBLABELS:
+                logs = [math.log10(k) + n for n in range(math.floor(math.log10(lo)),
+                                                         math.ceil(math.log10(hi)) + 1)
+                        for k in subs if lo <= k * 10.0 ** n <= hi]
+                gaps = np.diff(sorted(logs)) * per_decade
+                if not gaps.size or gaps.min() >= need:
+                    break
+            self._sublabels = set(map(float, subs))
+
+    return SparseLogFormatter(labelOnlyBase=False)
+
+
+def log_axes(ax, which="xy"):
+    """Put the `which` axes ("x", "y" or "xy") of `ax` on a log scale, with minor tick
+    labels that do not overlap (on every axes sharing them too: matplotlib resets the
+    formatters of shared axes when one changes scale). Returns `ax`."""
+    for name in which:
+        getattr(ax, f"set_{name}scale")("log")
+        shared = getattr(ax, f"get_shared_{name}_axes")().get_siblings(ax)
+        for a in shared:
+            getattr(a, f"{name}axis").set_minor_formatter(_sparse_log_formatter())
+    return ax

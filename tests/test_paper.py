@@ -26,6 +26,7 @@ def test_tiny_figures_write_files_and_report(tmp_path):
     line = next(l for l in report.splitlines() if l.startswith("| BCK R0"))
     assert re.search(r"\d+\.\d+ ± \d", line), line
     assert re.search(r"late exponent alpha.*\| 0\.\d+ ± ", report)
+    assert_no_overlapping_tick_labels(tmp_path, [1, 3, 5])
 
 
 def test_the_papers_scene_is_defined_once_in_its_scene_file():
@@ -132,7 +133,10 @@ def test_draw_reads_only_the_saved_figure_data(tmp_path):
     fig, axes = new_figure(2, 1)
     out = FIGURES[2].draw(data, ax=axes[:, 0])
     assert out is fig and axes[0, 0].lines                 # drew into the given axes
-    assert FIGURES[2].rows(data) == list(data.numbers.items())
+    rows = FIGURES[2].rows(data)          # the numbers, marked where they differ from the paper
+    assert [k for k, _ in rows] == list(data.numbers)
+    assert all(str(v).startswith(str(data.numbers[k])) for k, v in rows)
+    assert_no_overlapping_tick_labels(tmp_path, [2])
 
 
 def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
@@ -146,6 +150,7 @@ def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
     again = run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True, reuse=True)
     assert all(o.ok and o.reused for o in again.values())
     assert again[3].data.numbers == first[3].data.numbers
+    assert_no_overlapping_tick_labels(tmp_path, [3, 6])
     # without figure data, reuse loads the saved ensembles (same scene hash) instead
     (tmp_path / "data" / "figure3.npz").unlink()
     third = run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
@@ -222,6 +227,7 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
     assert any(k.startswith("alpha_") for k in res[9].data.arrays)
     for n in (9, 10, 11, 12, 13):
         assert (tmp_path / "figures" / f"{FIGURES[n].name}.png").exists()
+    assert_no_overlapping_tick_labels(tmp_path, range(9, 14))
 
 
 @pytest.mark.bundled
@@ -542,3 +548,142 @@ def test_the_per_decade_row_covers_the_longest_runs():
     row = fig11._per_decade(short, 10 ** 7.5)
     assert row.split("; ")[-1].startswith("1e7:")
     assert fig11._per_decade(short, 5.0).startswith("n/a")
+
+
+def overlapping_tick_labels(fig):
+    """[(axis label, "x"/"y", text, text)] for every two tick labels of one axis of `fig`
+    whose rendered boxes overlap (only the ticks within the axis' view are drawn)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    found = []
+    for ax in fig.axes:
+        if not ax.axison:
+            continue
+        for name, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
+            lo, hi = sorted(axis.get_view_interval())
+            boxes = []
+            for lab in axis.get_ticklabels(which="both"):
+                loc = lab.get_position()[0 if name == "x" else 1]
+                if lab.get_visible() and lab.get_text() and \
+                        lo - 1e-9 * abs(lo) <= loc <= hi + 1e-9 * abs(hi):
+                    boxes.append((lab.get_text(), lab.get_window_extent(renderer)))
+            for i, (a, box_a) in enumerate(boxes):
+                for b, box_b in boxes[i + 1:]:
+                    if box_a.overlaps(box_b):
+                        found.append((axis.get_label_text(), name, a, b))
+    return found
+
+
+def drawn_tick_labels(axis):
+    lo, hi = sorted(axis.get_view_interval())
+    i = 0 if axis.axis_name == "x" else 1
+    return [lab.get_text() for lab in axis.get_ticklabels(which="both")
+            if lab.get_text() and lo <= lab.get_position()[i] <= hi]
+
+
+@pytest.mark.parametrize("width", [4.0, 13.0 / 3])
+@pytest.mark.parametrize("lo, hi", [(20.0, 700.0), (0.015, 0.12), (110.0, 315.0),
+                                    (8.0, 95.0), (60.0, 150.0), (1.5, 1e4), (3e-3, 0.4)])
+def test_log_axes_label_ticks_without_overlap(lo, hi, width):
+    """The axis spans where matplotlib's default minor labels touched on the figures'
+    panels ("3×10¹4×10¹": figures 6, 12 and 13 at quick scale) keep labels apart on
+    both axes, and still label at least two ticks."""
+    from fitting.plotting import log_axes, new_figure
+    fig, axes = new_figure(1, 1, figsize=(width, width * 0.9))
+    ax = log_axes(axes[0, 0], "xy")
+    ax.plot([lo, hi], [lo, hi])
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    assert overlapping_tick_labels(fig) == []
+    fig.canvas.draw()
+    assert len(drawn_tick_labels(ax.xaxis)) >= 2 and len(drawn_tick_labels(ax.yaxis)) >= 2
+
+
+def test_every_figure_draws_without_overlapping_tick_labels(tmp_path):
+    """Every figure drawn from its saved figure data: no two tick labels of an axis
+    overlap. Figures 4, 7 and 8 here at the tiny scale, the other tiny ones in the tests
+    that already make them (figures 1-3, 5, 6 and 9-13), figures 9-13 also from the
+    bundled paper-scale ensembles (--reuse: nothing runs)."""
+    res = run_figures([4, 7, 8], scale="tiny", out=tmp_path / "tiny", quiet=True)
+    late = run_figures(list(range(9, 14)), scale="paper", out=tmp_path / "paper",
+                       quiet=True, reuse=True)
+    assert all(o.ok for o in (*res.values(), *late.values()))
+    assert not any(o.data.cost.get("run") for o in late.values())
+    for n in (4, 7, 8):
+        assert_no_overlapping_tick_labels(tmp_path / "tiny", [n])
+    assert_no_overlapping_tick_labels(tmp_path / "paper", range(9, 14))
+
+
+def assert_no_overlapping_tick_labels(out, figures):
+    """Figures `figures`, drawn from their figure data in OUT/data, have no two tick labels
+    of one axis that overlap."""
+    for n in figures:
+        data = FigureData.load(out / "data" / f"figure{n}.npz")
+        assert overlapping_tick_labels(FIGURES[n].draw(data)) == [], n
+
+
+def test_a_curve_hidden_by_another_is_drawn_dashed_and_named_in_the_legend():
+    """Figure 12 at quick scale: delta = 1e-4 and 1e-5 give the same exponents (the floor
+    is not reached), and one curve hid the other without a word."""
+    from fitting.plotting import new_figure
+    from paper.figures import _late
+    t = np.array([10.0, 31.6, 100.0])
+    a = {"a_x_t": t, "a_x_slope": np.array([0.27, 0.24, 0.23]), "a_x_err": np.full(3, 0.01)}
+    a.update({"a_y_t": t, "a_y_slope": a["a_x_slope"] + 4e-5, "a_y_err": np.full(3, 0.01),
+              "a_z_t": t, "a_z_slope": a["a_x_slope"] + 0.006, "a_z_err": np.full(3, 0.01)})
+    curves = [{"key": "x", "label": "delta = 1e-4"}, {"key": "y", "label": "delta = 1e-5"},
+              {"key": "z", "label": "delta = 1e-6"}]
+    assert [_late.coincides_with(a, curves, "a", i) for i in range(3)] == \
+        [None, "delta = 1e-4", None]
+    fig, axes = new_figure()
+    _late.draw_slopes(axes[0, 0], a, curves, "a", ["C0", "C1", "C2"], [], "alpha")
+    texts = [x.get_text() for x in axes[0, 0].get_legend().get_texts()]
+    assert texts == [r"$\delta = 10^{-4}$",
+                     r"$\delta = 10^{-5}$ (on $\delta = 10^{-4}$: they coincide)",
+                     r"$\delta = 10^{-6}$"]
+    lines = [c.lines[0] for c in axes[0, 0].containers]
+    assert [ln.get_linestyle() for ln in lines] == ["-", "--", "-"]
+
+
+def test_rows_below_the_paper_scale_that_differ_from_the_paper_say_so():
+    """The quick scale's -1.18 against the paper's -3/2 (figure 6) is marked as a
+    quick-scale number; one that agrees, or a row that only compares, is left alone."""
+    numbers = {"slope of ln t_x vs ln Lambda (paper -3/2)": "-1.18",
+               "collapse exponent (paper 3/2)": "0.991 (spread 0.028)",
+               "BCK R0 (paper 10.30 ± 0.21)": "10.6 ± 0.3",
+               "BCK t0 (paper 35.79 ± 2.35)": "26.2 ± 3.7",
+               "late exponent (paper 0.18 with hopping)": "0.341 ± 0.0018",
+               "periodic": "no"}
+    rows = dict(FIGURES[6].rows(FigureData(6, "quick", {}, numbers, {}, {}, {})))
+    for k in ("slope of ln t_x vs ln Lambda (paper -3/2)", "collapse exponent (paper 3/2)",
+              "BCK t0 (paper 35.79 ± 2.35)"):
+        assert rows[k].startswith(numbers[k] + " (quick scale; the paper gives "), k
+    assert "the paper gives 3/2" in rows["collapse exponent (paper 3/2)"]
+    for k in ("BCK R0 (paper 10.30 ± 0.21)", "late exponent (paper 0.18 with hopping)",
+              "periodic"):
+        assert rows[k] == numbers[k], k
+    assert FIGURES[6].rows(FigureData(6, "paper", {}, numbers, {}, {}, {})) == \
+        list(numbers.items())
+
+
+def test_labels_are_mathtext_not_raw_numbers():
+    """Snapshot titles read t = 10^3 t_c (not 1e+03), a fit's time axis t / t_c (not the
+    raw unit text "t [t_c = 1/(v0 n^(1/d))]")."""
+    from types import SimpleNamespace
+
+    from fitting.plotting import _unit_label
+    from paper.figures import _snapshots
+    from paper.style import tex_number
+    assert [tex_number(v) for v in (1e3, 2.5e4, 31.6, 1e-5)] == \
+        ["10^{3}", r"2.5\times10^{4}", "31.6", "10^{-5}"]
+    comp = SimpleNamespace(meta={"units": {"t": "t_c = 1/(v0 n^(1/d))", "R": "particle diameters"}})
+    assert _unit_label(comp, "t", "t") == r"$t\,/\,t_c$"
+    assert _unit_label(comp, "R", "R") == "$R$ [particle diameters]"
+    assert _unit_label(SimpleNamespace(meta={}), "t", "t") == "$t$"
+    assert _unit_label(SimpleNamespace(meta={"units": {"t": "t_s"}}), "t", "t") == r"$t\,/\,t_s$"
+    assert _unit_label(SimpleNamespace(meta={"units": {"t": "s"}}), "t", "t") == "$t$ [s]"
+    x = np.random.default_rng(0).uniform(0, 10, (20, 2))
+    arrays = {"snap0_t": np.array(1e3), "snap0_x": x, "snap0_hi": np.zeros(20, bool)}
+    fig = _snapshots.draw(arrays, {"box": 10.0, "front_over_box": [None],
+                                   "labels": ["at rest", "moving"], "periodic_fraction": 0.4})
+    assert fig.axes[0].get_title() == r"(a) $t = 10^{3}\,t_c$"
