@@ -18,26 +18,24 @@ from ..figure import Figure, FigureData, Variant, fmt
 from ..style import COLORS, GUIDE_COLOR, T_LABEL, axes_for
 from . import _late
 
-# at paper scale, each schedule in a box whose front stays below 0.4 L to its t_end
-# (front at 1e7 t_c: 326 with the paper's schedule at L = 1500, 502 per particle at
-# L = 2600, allowing alpha up to 0.45 after the delta crossover). The paper's schedule
-# tests every moving particle every 100 collisions, O(N_moving) each time even on the
+# at paper scale, each schedule in a box whose front stays below 0.4 L to its t_end,
+# with room for alpha to rise after the delta crossover. The paper's schedule tests
+# every moving particle every 100 collisions, O(N_moving) each time even on the
 # unit-square grid (sim.core.kernel_template.hopping_test_grid), so it stops half a
-# decade short of the per-particle schedule's 1e8 t_c
+# decade short of the per-particle schedule's 1e8 t_c. The sizes, fronts at t_end and
+# costs of every variant: docs/asymptotics.md, "Hopping" (its "Cost" paragraph) and "Cost"
 LONG_PAPER = {"box": 2400.0, "t_end": 10 ** 7.5, "seeds": (1, 2), "n_samples": 76}
 LONG_PER_PARTICLE = {**LONG_PAPER, "box": 3200.0, "t_end": 1e8, "n_samples": 81}
 # the paper's schedule at smaller delta, where the delta rule takes over later (t_delta
-# ~ delta^-1.1): before t_delta the removals keep the blast small (1e4 moving at 1e6
-# t_c), so these runs are cheap (5-18 one-core minutes); the mean fronts at t_end, 411
-# (delta = 1e-5, L = 1400, 1e8 t_c), 532 and 482 (1e-6 and 1e-7, L = 1600, 1e9 t_c),
-# stay below 0.4 L
+# ~ delta^-1.1): before t_delta the removals keep the blast small, so these runs are
+# cheap and can go to 1e8-1e9 t_c; their fronts stay below 0.4 L
 SMALL_DELTA = {"box": 1400.0, "t_end": 1e8, "n_samples": 81, "seeds": (1, 2, 3, 4)}
 SMALLER_DELTA = {**SMALL_DELTA, "box": 1600.0, "t_end": 1e9, "n_samples": 91}
 # the viscoelastic law (r -> 1 as the impact speed falls) with a floor of 1e-7 in the
-# delta = 1e-6/1e-7 box: few collisions (2.6e6 to 1e8 t_c), front 407 at 1e8 t_c
+# delta = 1e-6/1e-7 box, to 1e8 t_c
 VISCOELASTIC = {**SMALLER_DELTA, "t_end": 1e8, "n_samples": 81}
-# the per-particle schedule's front runs ahead: 293 at 1e6 t_c at delta = 1e-4, 933 at 1e8
-# t_c at delta = 1e-6 (0.4 L = 1120)
+# the per-particle schedule's front runs ahead of the paper's schedule's, hence its
+# larger box
 PER_PARTICLE_SMALLER_DELTA = {**LONG_PER_PARTICLE, "box": 2800.0}
 
 

@@ -44,9 +44,9 @@ class Late3DFigure(Figure):
         Variant("delta = 1e-5", {"delta": 1e-5}, paper=MID, key="step_delta=1e-5"),
         Variant("delta = 1e-6", {"delta": 1e-6}, quick={"t_end": 1e3, "n_samples": 25},
                 paper=MID, key="step_delta=1e-6"),
-        # the same a decade further (3.06 M spheres; R_front(3.2e5) = 78 < 0.4 L): run to
-        # 1e5 t_c (8 samples a decade), then continued on the same grid (sim.runner);
-        # about 50 one-core minutes a seed here
+        # the same a decade further, in a box whose front stays below 0.4 L to t_end:
+        # run to 1e5 t_c (8 samples a decade), then continued on the same grid
+        # (sim.runner); sizes, fronts and costs: docs/asymptotics.md, "3D" and "Cost"
         Variant("delta = 1e-6, L = 200", {"delta": 1e-6}, scales=("paper",),
                 paper={"box": 200.0, "t_end": 10 ** 5.5, "seeds": (1, 2, 3), "n_samples": 45},
                 key="step_delta=1e-6_box=200"),

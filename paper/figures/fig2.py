@@ -20,9 +20,9 @@ class RadialMomentumFigure(Figure):
     claim = "elastic: P ~ sqrt(t); inelastic r = 0.10: P tends to a constant as delta -> 0"
     scene = "fig_2"
     variants = (
-        # delta = 1e-2 to 1e6 t_c at paper scale costs > 24 CPU-min per realisation (the
-        # gas behind the front stays elastic below delta and keeps colliding); to 3e5:
-        # 80 s. delta = 1e-6 to 1e5: 100 s (1.6e8 collisions, 77 % under the delta rule)
+        # shorter t_end at paper scale where the full 1e6 t_c would cost too much (the
+        # gas behind the front stays elastic below delta and keeps colliding); the
+        # measured costs: docs/paper.md, the table of departures
         Variant("delta = 1e-2", {"delta": 1e-2}, {}, {"t_end": 3e5}, key="r=0.1_delta=1e-2"),
         Variant("delta = 1e-4", {"delta": 1e-4}, key="r=0.1_delta=1e-4"),
         Variant("delta = 1e-6", {"delta": 1e-6}, {"t_end": 2000.0}, {"t_end": 1e5},
@@ -41,8 +41,8 @@ class RadialMomentumFigure(Figure):
             tp = ensemble_t_periodic(ens)
             # every row uses this run's own clean window: the samples before its front
             # passes PERIODIC_FRACTION box. Beyond it the radial momentum is not the shock's: with the
-            # minimum image, particles past half the box count with r_hat reversed, which
-            # is how the whole-run "P(t_end)/P(max) = -0.663" of delta = 1e-2 came about.
+            # minimum image, particles past half the box count with r_hat reversed, so
+            # the whole run's P turns negative (docs/paper.md, Fig. 2).
             hi = clean_end(t, tp)
             elastic = scene.restitution == 1.0
             curves.append({"label": v.label, "key": v.key, "elastic": elastic,

@@ -20,9 +20,10 @@ class HoppingFigure(Figure):
     scene = "fig_7"
     variants = (
         Variant("no hopping, v0 = 1", {"effects": {}}, key="no-hopping_v0=1"),
-        # delta is absolute, so v0 enters through delta / v0. At paper scale v0 = 1 with
-        # the paper's schedule was stopped after 8 CPU-min per realisation unfinished:
-        # little is removed, so every test scans ~1e5 moving particles (docs/effects.md)
+        # delta is absolute, so v0 enters through delta / v0. Not at paper scale: with
+        # the paper's schedule little is removed, so every test scans the whole moving
+        # blast and the run is too dear (cost: docs/effects.md, "The paper's schedule
+        # at the paper's size")
         Variant("kappa = 0.2, v0 = 1", {"v0": 1.0}, scales=("quick", "tiny"),
                 key="paper-tests_kappa=0.2_v0=1"),
         Variant("kappa = 0.2, v0 = 3", {"v0": 3.0}, scales=("paper",),
@@ -31,7 +32,8 @@ class HoppingFigure(Figure):
         Variant("kappa = 0.2, v0 = 100", {"v0": 100.0}, key="paper-tests_kappa=0.2_v0=100"),
         # the same model with another test schedule: each particle after each of its own
         # collisions (O(1) per collision) instead of all moving particles every 100
-        # collisions; it removes fewer particles and the exponent stays near 0.25
+        # collisions, to show that the late exponent depends on the schedule (measured:
+        # docs/paper.md, Fig. 7)
         Variant("kappa = 0.2, v0 = 10, per-particle tests",
                 {"v0": 10.0, "effects": {"hopping": {"scope": "particle", "every": 1}}},
                 scales=("paper",), key="particle-tests_kappa=0.2_v0=10"),
