@@ -109,9 +109,11 @@ class Engine:
         Also count pair checks (``counter("pair_checks")``); a separate, slightly slower
         kernel, for benchmarks.
 
-    Particles are stored internally along a Morton curve of their cells (whatever order
-    they come in: a caller's random order costs nothing); every output is in the
-    caller's order.
+    Particles are stored internally in the engine's own order - by cell, the cells
+    numbered in the kernel's small tiles (``sim.core.state.cell_index``), ties within a
+    cell broken by position - whatever order they come in, so the caller's order
+    changes neither the kernel's work nor the trajectory; every input and output is in
+    the caller's order.
     """
 
     def __init__(self, positions, velocities, box, *, restitution=1.0, delta=0.0,

@@ -263,10 +263,13 @@ def nbytes_per_particle(state: State) -> float:
 
 
 def spatial_order(pos: np.ndarray) -> np.ndarray:
-    """Permutation that sorts centres along a Z-order (Morton) curve of unit cells.
+    """Permutation that sorts centres (N, DIM), in diameters, along a Z-order (Morton)
+    curve of unit cells.
 
-    Particles close in space end up close in memory, which keeps the engine's random
-    accesses in cache (docs/engine-benchmarks.md: random against Morton order)."""
+    For the caller's own arrays (a packing's rows, benchmarks' inputs): neighbours in
+    space become neighbours in the caller's memory. The engine does not need it - it
+    sorts the particles into its own tile order of the cells whatever order they come
+    in (:class:`sim.core.engine.Engine`)."""
     pos = np.asarray(pos, float).reshape(len(pos), -1)
     dim = pos.shape[1]
     cells = np.floor(pos).astype(np.int64) - np.floor(pos.min(axis=0)).astype(np.int64)
