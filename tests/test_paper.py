@@ -226,12 +226,10 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
 
 @pytest.mark.bundled
 def test_paper_scale_variants_beyond_the_paper_are_the_campaign():
-    """The long runs: 2D to 1e7 t_c at L = 3500 with the front below 0.4 L (measured
-    R_front(1e7) = 1280 for delta = 1e-4), the viscoelastic law at L = 2800, 3D at
-    L = 120 and 200, the elastic blasts, hopping to 3.2e7 t_c (the paper's schedule)
-    and 1e8 t_c (per particle) at delta = 1e-4 and to 1e8-1e9 t_c at smaller delta; and
-    every paper-scale variant of figures 9-13 has its complete ensemble bundled, with the
-    scene's hash, so that --reuse redraws them without running anything."""
+    """The paper-scale variants of figures 9-13 are the long runs the campaign made
+    (their boxes, t_end, schedules, laws and seeds), and each has its complete ensemble
+    bundled with the scene's hash, so that --reuse redraws them without running
+    anything. The runs' sizes and fronts: docs/asymptotics.md."""
     from paper.figure import bundled_ensemble_path
     from sim.results import read_result, stored_scene_hash
 
@@ -273,8 +271,9 @@ def test_the_delta_floor_rows_follow_the_runs_own_counters():
     """figure 9's per-window row of the front's speed over delta and the share of the
     collisions under the delta rule, on the bundled delta = 1e-4 runs at L = 3500: the
     share rises window by window, and the last decade, which holds most of the
-    collisions, is at least the whole runs' share from their own counters (0.9966); the
-    speed falls through 3 delta in the window that holds t_delta (1.3e5 t_c)."""
+    collisions, is at least the whole runs' share from their own counters; the speed
+    falls through DELTA_FACTOR delta in the window that holds t_delta (the values:
+    docs/asymptotics.md, "2D", the late rise at delta = 1e-4)."""
     from paper.figure import bundled_ensemble_path
     from paper.figures import _late
     from sim import load_ensemble
@@ -308,13 +307,12 @@ def _hopping_bundles(keep):
 
 @pytest.mark.bundled
 def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_minimum():
-    """Figure 11's bundled runs at delta = 1e-4 (2 seeds a schedule, the front below 0.4 L to
-    the end):
-    the exponent of R has its minimum within a factor 3 of t_delta and rises in every
-    half decade after it, to 0.325 by 3.2e7 t_c with the paper's schedule and past 1/3
-    per particle (0.371 over 3.2e7-1e8 t_c); after 1e7 t_c the removals per collision
-    fall more than tenfold (1,031 to 48 a million, and 3,127 to 22) and all but 1e-3 of
-    the collisions are elastic under the delta rule."""
+    """Figure 11's bundled runs at delta = 1e-4 (both schedules, clean to the end): the
+    exponent of R has its minimum within a factor 3 of t_delta and rises in every half
+    decade after it, above 0.3 with the paper's schedule and past 1/3 per particle;
+    after 1e7 t_c the removals per collision fall more than tenfold and all but 1e-3 of
+    the collisions are elastic under the delta rule - the delta rule, not the hopping,
+    ends the fall. The values: docs/asymptotics.md, "Hopping"."""
     from paper.figures import _late
 
     last = {}
@@ -336,18 +334,17 @@ def test_hopping_past_t_delta_turns_elastic_and_its_exponent_rises_past_the_mini
 
 @pytest.mark.bundled
 def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
-    """Figure 11's runs of the paper's schedule at delta = 1e-5, 1e-6 and 1e-7 (4 seeds
-    each, the front below 0.4 L to the end). Until a run's own t_delta the exponent of R
-    does not depend on delta: in every window from 1e4 t_c that ends by the larger
-    delta's t_delta the two agree within 4 standard errors of their difference or 0.003
-    (the boxes, so the packings, differ); t_delta moves more than tenfold later per
-    decade of delta (6.3e6 and 7.9e7 t_c; not reached by 1e9 t_c at 1e-7). At 1e-7
-    the exponent falls in every half decade from 1e4 to 1e8 t_c, from 0.226 through
-    the paper's 0.18 to 0.120 (3.2e7-1e8 t_c), and a constant exponent is excluded over
-    the last five windows (to 1e9 t_c), while the fall slows: the decay test's c1
-    (1/alpha = c0 + c1 ln t) is lower over the second half of the windows than over the
-    first by more than 5 of its errors (0.32 against 0.60). The per-particle schedule
-    at 1e-6 follows another, flatter curve (0.233 over 3.2e7-1e8 t_c)."""
+    """Figure 11's runs of the paper's schedule at delta = 1e-5, 1e-6 and 1e-7 (clean
+    to the end). Until a run's own t_delta the exponent of R does not depend on delta:
+    in every window from 1e4 t_c that ends by the larger delta's t_delta the two agree
+    within 4 standard errors of their difference or 0.003 (the boxes, so the packings,
+    differ); t_delta moves more than tenfold later per decade of delta (not reached by
+    1e9 t_c at 1e-7). At 1e-7 the exponent falls in every half decade from 1e4 to 1e8
+    t_c, through the paper's 0.18, and a constant exponent is excluded over the last
+    five windows, while the fall slows: the decay test's c1 (1/alpha = c0 + c1 ln t) is
+    lower over the second half of the windows than over the first by more than 5 of
+    its errors. The per-particle schedule at 1e-6 follows another, flatter curve. The
+    values: docs/asymptotics.md, "Hopping"."""
     from paper.figures import _late
     from paper.figures.fig11 import PURE_FROM, decay_halves
 
@@ -392,11 +389,12 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
 
 @pytest.mark.bundled
 def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rule():
-    """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, L = 1600,
-    4 seeds, to 1e8 t_c): the exponent falls, but less and less (by less than 0.005 a
-    half decade after 1e6 t_c) to about 0.146 over 3.2e7-1e8 t_c, above the delta
-    rule's curve at 1e-7 in every window after 1e5 t_c and by more than 0.02 at the
-    end; the decay test's c1 falls from 0.50 to 0.13, a quarter of it or less."""
+    """Figure 11's paper's-schedule runs with the viscoelastic law (floor 1e-7, to 1e8
+    t_c): the exponent falls, but less and less (by less than 0.005 a half decade after
+    1e6 t_c), above the delta rule's curve at 1e-7 in every window after 1e5 t_c and by
+    more than 0.02 at the end; the decay test's c1 over the second half of the windows
+    is under 0.35 of the first half's. The values: docs/asymptotics.md, "Hopping"
+    (the viscoelastic law)."""
     from paper.figures import _late
     from paper.figures.fig11 import PURE_FROM, decay_halves
 
@@ -419,11 +417,12 @@ def test_hopping_with_the_viscoelastic_law_nearly_levels_off_above_the_delta_rul
 def test_the_floor_free_windows_are_those_where_a_tenfold_floor_changes_nothing():
     """The viscoelastic runs at delta = 1e-5, 1e-6 and 1e-7 (L = 1000, the same
     packings): in every window whose front moves faster than FLOOR_FREE delta (at 1e-5)
-    beta agrees with 1e-6 to 2e-4; in the last window, at about 12 delta, the higher
-    floor has raised beta by more than 1e-3 (0.0320 against 0.0304). At 1e-6 the front
-    stays above FLOOR_FREE delta to the end, and a tenfold lower floor changes beta by
-    less than 5e-4 in every window (measured: at most 2.8e-4, the scatter between runs
-    whose trajectories part), under half of what the higher floor does."""
+    beta agrees with 1e-6 to 2e-4; in the last window the higher floor has raised beta
+    by more than 1e-3. At 1e-6 the front stays above FLOOR_FREE delta to the end, and a
+    tenfold lower floor changes beta by less than 5e-4 in every window (the scatter
+    between runs whose trajectories part), under half of what the higher floor does:
+    the floor-free windows are those where the floor changes nothing. The values:
+    docs/asymptotics.md, "2D" (the stall and the floor)."""
     from paper.figure import bundled_ensemble_path
     from paper.figures import _late
     from sim import load_ensemble
