@@ -41,8 +41,9 @@ class ElasticBlastFigure(Figure):
         Variant("2D", paper={"box": 2000.0, "t_end": 3e4, "seeds": (1, 2, 3),
                              "n_samples": 37}, key="d=2"),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
-                # a decade longer than L = 120 allows: front ~100 < 0.4 L at 1e4 t_c
-                # (8.4 M spheres, about 4e7 collisions a run)
+                # a decade longer than L = 120 allows, the front below 0.4 L to 1e4
+                # t_c (sizes and costs: docs/asymptotics.md, "The elastic blast" and
+                # "Cost")
                 paper={"box": 280.0, "t_end": 1e4, "seeds": (1, 2, 3), "n_samples": 33},
                 key="d=3"),
     )
@@ -75,7 +76,8 @@ class ElasticBlastFigure(Figure):
             scale = (E * (ens.t * t_c) ** 2 / rho) ** (1.0 / (d + 2))
             xi_f = ens.stack("radius_front") / scale
             xi_m = ens.stack("radius") / scale
-            # xi(t) relaxes for decades (2D: 2.2 at 10 t_c, 1.6 by 1e4): its last decade
+            # xi(t) relaxes for decades (docs/asymptotics.md, "The elastic blast"): its
+            # last decade
             ok = (ens.t >= t_end / 10.0) & (ens.t <= t_end)
             j = int(np.searchsorted(ens.t, t_end, side="right")) - 1   # last clean sample
             arrays.update({f"t_{k}": ens.t, f"xi_front_{k}": xi_f.mean(axis=0),

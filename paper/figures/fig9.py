@@ -14,11 +14,12 @@ from . import _late
 BIG = {"box": 3500.0, "t_end": 1e7, "seeds": (1, 2), "n_samples": 57}
 # the paper's scene (data/scenes/paper.toml): L = 1000 to 1e6 t_c, 10 samples per decade
 PAPER = {"box": 1000.0, "t_end": 1e6, "n_samples": 61}
-# the smaller delta and the viscoelastic law cost ~3x more collisions. They ran to
+# the smaller delta and the viscoelastic law cost more collisions a run. They ran to
 # 3e5 t_c (56 samples) and were then continued three samples further on the same grid
-# (sim.runner), to 6.0e5 t_c, where the front (~380) is still below 0.4 L
+# (sim.runner), to 6.0e5 t_c, where the front is still below 0.4 L (the fronts and
+# costs: docs/asymptotics.md, "2D" and "Cost")
 PAPER_SHORT = {"box": 1000.0, "t_end": 10 ** (np.log10(3e5) * 58 / 55), "n_samples": 59}
-# the viscoelastic law in a box that holds the front to 1e7 t_c (front ~1000 < 0.4 L),
+# the viscoelastic law in a box that holds the front below 0.4 L to 1e7 t_c,
 # on the paper's grid (10 samples a decade); run to 1e6 t_c first, then continued
 VISCO_LONG = {"box": 2800.0, "t_end": 1e7, "n_samples": 71, "seeds": (1, 2)}
 LATE = 1e3          # the decay test and the late rows use t >= LATE (after the rim forms)
