@@ -7,7 +7,7 @@ boundary, the effects' flags) and from the registry's layouts (parameter slots,
 counters, flag bits, status codes), into a cache folder, and import it. So an effect
 that is off is absent from the machine code, and each configuration has its own Numba
 cache file. (Closures built by a factory would do the same but miss Numba's disk cache
-in every new process: measured with numba 0.68.1.)
+in every new process: docs/engine-benchmarks.md, "Design choices".)
 """
 from __future__ import annotations
 

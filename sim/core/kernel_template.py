@@ -165,8 +165,9 @@ B_MIN_COLL = 13
 
 NNEIGH = 3 ** DIM
 # Kernels run without Numba's reference-counted runtime (_nrt=False): with it, every
-# call and array view paid an atomic incref/decref per array, which measured ~60% of the
-# run time. Nothing here allocates; scratch arrays come from the caller.
+# call and array view pays an atomic incref/decref per array, a large share of the run
+# time (docs/engine-benchmarks.md, "Design choices"). Nothing here allocates; scratch
+# arrays come from the caller.
 KERNEL = dict(cache=True, _nrt=False)
 # The functions on the per-event path are inlined (Numba IR level) where they are
 # called: each is called from one place in `run`, so inlining costs little compile time,
@@ -1425,7 +1426,8 @@ def run(S, t_stop, max_events):
     The trajectory does not depend on where a run is split into calls. Each event ends
     by re-predicting (``full``) and requeueing the one or two particles it changed, from
     one place, so that the hot functions are inlined once each (passing the state to a
-    function that is not inlined costs more than the function: measured 2x).
+    function that is not inlined costs more than the function: docs/engine-benchmarks.md,
+    "Design choices").
     """
     p = S.p
     F = p.F
