@@ -375,7 +375,7 @@ def test_hopping_at_smaller_delta_follows_one_curve_that_keeps_falling():
     assert d1.c1 - d2.c1 > 5 * np.hypot(d1.c1_err, d2.c1_err), (d1, d2)
     # per particle (delta = 1e-6, to 1e8 t_c, t_delta not reached) another curve: it
     # too falls in every half decade, but by at most 0.01 after 1e5 t_c, and lies above
-    # the paper's schedule by a gap that grows to more than 0.1 (0.113 over 3.2e7-1e8)
+    # the paper's schedule by a gap that grows to more than 0.1 (docs/asymptotics.md)
     p = a["particle"]
     assert t_delta["particle"] is None
     late = p.t >= PURE_FROM
