@@ -246,9 +246,9 @@ def _invert(alpha: np.ndarray, tau: np.ndarray, s: np.ndarray) -> np.ndarray:
 def bck_radius(tau, d):
     """``y = R/R0`` solving ``F_d(y) = tau`` -- the inverse of Eq. ``radius_soln``.
 
-    Relative error <= 1e-13 (measured: < 1e-15) against 50-digit mpmath for
-    ``1e-300 <= tau <= 1.8e308``; about 1e7 points per second on one core
-    (numba kernel, see ``benchmarks/theory_inversion.py``). ``tau = 0`` gives 0
+    Relative error <= 1e-13 against 50-digit mpmath for ``1e-300 <= tau <= 1.8e308``
+    (a numba kernel; the measured error and speed: docs/theory.md, "Accuracy and cost
+    of the inversion", from ``benchmarks/theory_inversion.py``). ``tau = 0`` gives 0
     (``R(0) = 0``, the integral's lower limit), ``tau = inf`` gives ``inf``; subnormal
     tau are accepted. For tau beyond the float64 range use
     :func:`bck_radius_from_log_tau`.
