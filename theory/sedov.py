@@ -74,14 +74,11 @@ is dilute, so ``Gamma -> Gamma_0 = 1 + f(0)`` (``1 + 2/d``, or ``gamma``),
     E = rho0 (dR/dt)^2 R^nu J,  J = sigma int_0^1 (G U^2/2 + P/f(G)) x^(nu-1) dx,
     xi = (4 J/(nu + 2)^2)^(-1/(nu + 2)).
 
-Accuracy: for the ideal gas ``xi`` agrees with the closed-form Sedov solution
-(Kamm & Timmes 2007, re-derived in ``tests/test_theory_sedov.py``) to < 1e-12 relative
-(measured: < 5e-14 for nu = 1, 2, 3 and gamma from 1.01 to 6.99), the profiles to ~1e-11
-(1e-9 at gamma = 1.01); ``rtol = 1e-10`` instead of 1e-12 changes the hard-particle
-``xi`` by 1e-13 to 2e-11 (phi from 0.01 to 0.7); the swept mass
-``sigma int G x^(nu-1) dx = sigma/nu`` (not imposed) holds to ~1e-13. Quoted accuracy:
-``xi`` to 1e-10 relative. One solution costs ~30-100 ms (0.4 s at gamma = 1.01) and is
-cached.
+Accuracy: ``xi`` to 1e-10 relative; for the ideal gas it agrees with the closed-form
+Sedov solution (Kamm & Timmes 2007, re-derived in ``tests/test_theory_sedov.py``) to
+< 1e-12. The swept mass ``sigma int G x^(nu-1) dx = sigma/nu`` is not imposed, so it is
+a check. Each solution is cached. The measured errors, the sensitivity to ``rtol`` and
+the cost: docs/theory.md, "The elastic blast as hydrodynamics".
 
 Numbers (``blast_prefactor``): hard disks at ``phi = 0.2``: ``xi = 1.583043``,
 ``eta = 1.804046``; hard spheres at ``phi = 0.2``: ``xi = 1.504619``, ``eta = 1.645958``;
