@@ -12,9 +12,9 @@ from ..figure import PERIODIC_FRACTION, fmt
 
 PER_DECADE = 2          # local exponents per half decade
 DELTA_FACTOR = 3.0   # where beta starts to rise at delta = 1e-4 (see docs/asymptotics.md)
-# while the front moves faster than this many delta, the floor does not move beta: the
-# viscoelastic runs at delta = 1e-5 and 1e-6 (L = 1000, the same packings) agree to 1e-4
-# there and part by 5e-4 at 50 delta (docs/asymptotics.md)
+# while the front moves faster than this many delta, the floor does not move beta: set
+# from the viscoelastic runs at delta = 1e-5 and 1e-6 on the same packings, which agree
+# above it and part below (docs/asymptotics.md, "2D", the stall and the floor)
 FLOOR_FREE = 100.0
 # the momentum budget's four terms (sim.observables.BUDGET_FIELDS): flights and
 # collisions, in the core and in the shell
