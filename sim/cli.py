@@ -85,7 +85,9 @@ def register(sub) -> None:
 
     c = sub.add_parser("cache", help="the generated kernels (one per configuration, with "
                        "their Numba cache): list them, or clear them (rebuilt on next use)")
-    c.add_argument("action", choices=("show", "clear"))
+    c.add_argument("action", choices=("show", "clear"),
+                   help="show: list the generated kernels; clear: delete them and their "
+                   "Numba cache")
     c.set_defaults(func=_cache)
 
 

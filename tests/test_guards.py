@@ -201,7 +201,11 @@ def test_workers_and_sweep_points_are_counted(tmp_path, capsys):
 
 
 # ---- 3. signals -------------------------------------------------------------------------
-SLOW = 'name = "slow"\nbox = 60.0\nt_end = 1e6\nn_samples = 400\nseeds = [1]\n'
+# elastic, so every particle keeps colliding to t_end: minutes of work on any machine, and
+# the run is still going when the test's signal comes (an inelastic blast in this box
+# can end within a second once its kernel is compiled)
+SLOW = ('name = "slow"\nbox = 60.0\nt_end = 1e6\nn_samples = 400\nseeds = [1]\n'
+        'restitution = 1.0\ndelta = 0.0\n')
 
 
 def _start(tmp_path, *extra):
@@ -223,6 +227,7 @@ def _start(tmp_path, *extra):
 def test_sigterm_and_sighup_keep_the_samples_like_ctrl_c(tmp_path, sig):
     proc, ck = _start(tmp_path)
     time.sleep(0.5)
+    assert proc.poll() is None, "the run ended before the signal"
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 128 + sig, err
