@@ -22,6 +22,9 @@ momentum_budget    (a measurement, not physics) the radial-momentum budget    BU
 sizes              particles of several sizes and masses (bidisperse,          SIZES
                    uniform, lognormal)
 spin               rough particles: angular velocity, tangential restitution  SPIN
+drag               a substrate with linear drag dv/dt = -gamma v              SUBSTRATE
+friction           a substrate with Coulomb friction (deceleration mu g        SUBSTRATE
+                   until rest)
 =================  =========================================================  =======
 """
 from __future__ import annotations
@@ -35,7 +38,7 @@ from shockbase.errors import InputError
 from .core.registry import Column, Effect, Param, StateArray, register
 
 __all__ = ["AMBIENT", "HOPPING", "RESTITUTION_LAW", "VISCOELASTIC", "IMPULSE_POINTS",
-           "MOMENTUM_BUDGET", "SIZES", "SPIN",
+           "MOMENTUM_BUDGET", "SIZES", "SPIN", "DRAG", "FRICTION",
            "viscoelastic_restitution", "viscoelastic_scale", "sizes_masses", "spin_inertia",
            "hop_unit_side", "BUDGET_SUMS", "momentum_budget_readout"]
 
@@ -294,13 +297,14 @@ def momentum_budget_readout(engine, t=None) -> dict:
     d = engine.dim
     F = s.p.F
     ids = engine.live_moving_internal()
-    tl = t - s.clock[1]
-    x = F[ids, :d] + F[ids, d:2 * d] * (tl - F[ids, k.T_COL])[:, None]
+    # the kernel's own flight formulas (a substrate bends a flight's speed)
+    x = k.positions_at(F, s.prm, s.clock, engine.box, t, False)[ids]
+    v = k.velocities_at(F, s.prm, s.clock, t)[ids]
     x = x - np.array([s.prm[k.P_MOMENTUM_BUDGET_C0 + j] for j in range(d)])
     x -= engine.box * np.round(x / engine.box)
     r = np.sqrt(np.sum(x * x, axis=1))
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(r > 0, np.sum(F[ids, d:2 * d] * x, axis=1) / r, 0.0)
+        u = np.where(r > 0, np.sum(v * x, axis=1) / r, 0.0)
     if engine.has_column("INV_MASS"):
         inv, col = engine._column_at("INV_MASS")
         u = u / inv[ids, col]                     # the kernel books m v.r_hat
@@ -519,4 +523,82 @@ SPIN = register(Effect(
     conflicts=("hopping", "ambient"),
     readout={"moments_of_inertia": lambda engine: engine._state.prm[
         engine._k.P_SPIN_INERTIA] * engine.masses * (0.5 * engine.diameters) ** 2},
+))
+
+
+# ---- a substrate: linear drag and Coulomb friction -------------------------------------
+def _per_time_prepare(name, key):
+    """A scene gives `key` per t_c; the engine runs in its own time unit, in which one
+    t_c is initial.t_c long: a rate per t_c becomes rate / t_c per engine time unit."""
+    def prepare(scene, initial, rng):
+        value = scene.effects[name][key] / initial.t_c
+        initial.engine_effects.setdefault(name, {})[key] = value
+        return initial
+    return prepare
+
+
+def _drained_readout(effect):
+    def readout(engine, t=None):
+        """The energy (mass * velocity^2) the substrate has taken by absolute time t
+        (default now; engine time unit): what the kernel booked at each particle's last
+        event, plus the flights under way."""
+        s, k, d = engine._state, engine._k, engine.dim
+        t = engine.time if t is None else float(t)
+        v_own = s.p.F[:, d:2 * d]
+        v_now = k.velocities_at(s.p.F, s.prm, s.clock, t)
+        e = 0.5 * (np.sum(v_own * v_own, axis=1) - np.sum(v_now * v_now, axis=1))
+        if engine.has_column("INV_MASS"):
+            inv, col = engine._column_at("INV_MASS")
+            e = e / inv[:, col]
+        booked = engine.effect_array(effect, "drained")
+        return float(booked[0] - booked[1] + np.sum(e))
+    return readout
+
+
+_DRAINED = StateArray("drained", "the energy the substrate has taken (a Kahan sum and "
+                      "its compensation)", lambda c: (2,))
+
+DRAG = register(Effect(
+    name="drag",
+    doc="A substrate that drags: every moving particle feels dv/dt = -gamma v (one "
+        "gamma for all, whatever their size or mass). Flights are exact: a particle moves "
+        "by v (1 - exp(-gamma t)) / gamma in time t, so with one gamma for every particle "
+        "pair contacts stay the roots of a quadratic in that path variable; speeds decay "
+        "but never reach zero (a particle reaches at most v / gamma). The energy the "
+        "substrate takes is the readout 'energy_drained'; in the radial-momentum budget "
+        "the flights carry the substrate's loss. Angular velocities (spin) feel no "
+        "substrate.",
+    params=(Param("gamma", None, "1/time (1/t_c in a scene, 1/engine time unit at "
+                  "the engine)", "drag rate", lo=0.0, lo_open=True),),
+    flags_off={"SUBSTRATE": "none"},
+    flag_values={"SUBSTRATE": ("drag",)},
+    flags=lambda p: {"SUBSTRATE": "drag"},
+    float_slots={"gamma": lambda p, core: p["gamma"]},
+    prepare=_per_time_prepare("drag", "gamma"),
+    arrays=(_DRAINED,),
+    conflicts=("hopping", "friction"),
+    readout={"energy_drained": _drained_readout("drag")},
+))
+
+FRICTION = register(Effect(
+    name="friction",
+    doc="A substrate with Coulomb (sliding) friction: every moving particle decelerates "
+        "at mu_g = mu g along its velocity until it comes to rest (after t = v / mu_g, "
+        "having slid v^2 / (2 mu_g)); a particle at rest stays at rest until it is hit "
+        "(static friction holds it) and costs nothing, as the resting gas always does. "
+        "Flights are exact: pair contacts are the first root of a quartic on each piece "
+        "of the two flights (both sliding, then one of them at rest), and each sliding "
+        "particle has a rest event. The energy the substrate takes is the readout "
+        "'energy_drained'; in the radial-momentum budget the flights carry the "
+        "substrate's loss. Angular velocities (spin) feel no substrate.",
+    params=(Param("mu_g", None, "velocity/time (v0/t_c in a scene, the engine's units at "
+                  "the engine)", "friction deceleration mu g", lo=0.0, lo_open=True),),
+    flags_off={"SUBSTRATE": "none"},
+    flag_values={"SUBSTRATE": ("coulomb",)},
+    flags=lambda p: {"SUBSTRATE": "coulomb"},
+    float_slots={"mu_g": lambda p, core: p["mu_g"]},
+    prepare=_per_time_prepare("friction", "mu_g"),
+    arrays=(_DRAINED,),
+    conflicts=("hopping", "drag"),
+    readout={"energy_drained": _drained_readout("friction")},
 ))

@@ -275,6 +275,14 @@ _ENTRIES = [
                "mean distance of the outer 10 % of the moving particles", _radius_front),
     Observable("moving", "particles", "number of moving particles (removed ones excluded)",
                lambda s: s.view.counter("moving") - s.view.counter("removed")),
+    Observable("sliding", "particles",
+               "number of particles moving now (speed > 0): under friction the moving "
+               "ones that have not come to rest; without a substrate, as moving",
+               lambda s: int(np.count_nonzero(np.any(s.v != 0.0, axis=1)))),
+    Observable("energy_drained", "mass * velocity^2",
+               "energy the substrate (effect drag or friction) has taken so far; 0 "
+               "without one", lambda s: float(s.view.readout("energy_drained"))
+               if s.view.has_readout("energy_drained") else 0.0),
     Observable("radial_momentum", "mass * velocity",
                "sum over moving particles of m v . r_hat", _radial_momentum),
     Observable("energy", "mass * velocity^2",

@@ -421,15 +421,17 @@ class Engine:
         return internal[self._rank]
 
     def _vel_internal(self) -> np.ndarray:
-        d = self.dim
-        return self._state.p.F[:, d:2 * d]
+        """Velocities at the current time (a substrate slows particles between their
+        events, so the rows' velocities, at each particle's own time, are not them)."""
+        s = self._state
+        return self._k.velocities_at(s.p.F, s.prm, s.clock, self.time)
 
     def positions(self, t: float | None = None, wrap: bool = True) -> np.ndarray:
         """Centre positions at absolute time t (default: the current time), in the
         caller's order."""
         t = self.time if t is None else float(t)
         s = self._state
-        out = self._k.positions_at(s.p.F, s.clock, self.box, t,
+        out = self._k.positions_at(s.p.F, s.prm, s.clock, self.box, t,
                                    bool(wrap and not self.walls))[self._rank]
         return out[:, 0] if self.squeeze else out
 

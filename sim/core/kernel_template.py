@@ -82,6 +82,10 @@ LAW = 0
 BUDGET = False
 SIZES = False
 SPIN = False
+SUBSTRATE_NONE = 0
+SUBSTRATE_DRAG = 1
+SUBSTRATE_COULOMB = 2
+SUBSTRATE = 0
 P_BOX = 0
 P_R = 1
 P_DELTA = 2
@@ -96,7 +100,9 @@ P_MOMENTUM_BUDGET_C2 = 10
 P_MOMENTUM_BUDGET_SHELL = 11
 P_SPIN_BETA = 12
 P_SPIN_INERTIA = 13
-NP = 14
+P_DRAG_GAMMA = 14
+P_FRICTION_MU_G = 15
+NP = 16
 Q_NC = 0
 Q_COLLAPSE_COUNT = 1
 Q_HOPPING_EVERY = 2
@@ -131,6 +137,8 @@ X_HOPPING_UNIT_MOVING = 3
 X_HOPPING_UNIT_VSUM = 4
 X_MOMENTUM_BUDGET_U0 = 5
 X_MOMENTUM_BUDGET_SUMS = 6
+X_DRAG_DRAINED = 7
+X_FRICTION_DRAINED = 8
 ST_RUNNING = 0
 ST_REACHED = 1
 ST_CHUNK = 2
@@ -173,11 +181,15 @@ KERNEL = dict(cache=True, _nrt=False)
 # called: each is called from one place in `run`, so inlining costs little compile time,
 # while a call that is not inlined passes the whole state (~30 arrays) by value.
 HOT = dict(cache=True, _nrt=False, inline="always")
+# The contact solver of friction is long and called from several places: inlined, it
+# would be copied into each (compile time); it takes scalars only, so a call is cheap.
+SOLVER = dict(cache=True, _nrt=False)
 INF = np.inf
 SLOT_NONE = -1        # I_SLOT of a particle that is not queued; >= 0: its heap position;
                       # <= -2: in bucket list b, encoded as -2 - b (list_slot)
 FAR_BUCKET = 4000000000000000000   # the bucket of times beyond int64's range
 OFFSET_SELF = (3 ** DIM - 1) // 2  # the row of the zero offset in the 3^DIM table
+CODE_REST = 4 * DIM   # the crossing code of a rest event (after the wall codes)
 HOP_NEIGHBOURS = 8    # a particle hops only with at least this many neighbours
 CAL_TARGET = 8.0      # events per calendar bucket aimed at
 CAL_SLACK = 4.0       # rebuild when a turn's events per bucket leave [T/S, T*S]
@@ -185,18 +197,110 @@ CAL_SLACK = 4.0       # rebuild when a turn's events per bucket leave [T/S, T*S]
 
 # ---- particle rows --------------------------------------------------------------------
 @njit(**HOT)
-def flight(F, i, k, t):
-    """Coordinate k of particle i at internal time t (free flight from its own time)."""
-    return F[i, k] + F[i, DIM + k] * (t - F[i, T_COL])
+def speed(F, i):
+    s2 = 0.0
+    for k in range(DIM):
+        s2 += F[i, DIM + k] * F[i, DIM + k]
+    return np.sqrt(s2)
 
 
 @njit(**HOT)
-def advance(F, i, t):
-    """Move particle i to internal time t."""
-    if t - F[i, T_COL] != 0.0:
-        for k in range(DIM):
-            F[i, k] = flight(F, i, k, t)
+def path_factor(F, prm, i, dt):
+    """The factor s(dt) >= 0 by which particle i's velocity (at its own time) moves it in
+    time dt >= 0: x(dt) = x + v s(dt). Free flight: s = dt. Drag: s = (1 - e^{-gamma
+    dt}) / gamma < 1 / gamma. Coulomb friction (deceleration a, speed u, rest after
+    T = u / a): s = dt (1 - dt / (2 T)) up to T, then T / 2."""
+    if SUBSTRATE == SUBSTRATE_NONE:
+        return dt
+    if SUBSTRATE == SUBSTRATE_DRAG:
+        g = prm[P_DRAG_GAMMA]
+        return -np.expm1(-g * dt) / g
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        rest = speed(F, i) / prm[P_FRICTION_MU_G]
+        if dt >= rest:
+            return 0.5 * rest
+        return dt * (1.0 - 0.5 * dt / rest)
+    return np.nan
+
+
+@njit(**HOT)
+def speed_factor(F, prm, i, dt):
+    """v(dt) / v for particle i after time dt >= 0 of its flight."""
+    if SUBSTRATE == SUBSTRATE_NONE:
+        return 1.0
+    if SUBSTRATE == SUBSTRATE_DRAG:
+        return np.exp(-prm[P_DRAG_GAMMA] * dt)
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        u = speed(F, i)
+        if u == 0.0:
+            return 0.0
+        f = 1.0 - dt * prm[P_FRICTION_MU_G] / u
+        return f if f > 0.0 else 0.0
+    return np.nan
+
+
+@njit(**HOT)
+def path_time(F, prm, i, s):
+    """The flight time after which particle i has moved by v s (the inverse of
+    path_factor; inf if it never gets that far)."""
+    if SUBSTRATE == SUBSTRATE_NONE:
+        return s
+    if SUBSTRATE == SUBSTRATE_DRAG:
+        g = prm[P_DRAG_GAMMA]
+        x = g * s
+        if x >= 1.0:
+            return INF
+        return -np.log1p(-x) / g
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        rest = speed(F, i) / prm[P_FRICTION_MU_G]
+        x = 1.0 - 2.0 * s / rest
+        if x < 0.0:
+            return INF
+        return 2.0 * s / (1.0 + np.sqrt(x))    # the root of s = dt - dt^2 / (2 T)
+    return np.nan
+
+
+@njit(**HOT)
+def flight(F, prm, i, k, t):
+    """Coordinate k of particle i at internal time t (its flight from its own time)."""
+    if SUBSTRATE == SUBSTRATE_NONE:
+        return F[i, k] + F[i, DIM + k] * (t - F[i, T_COL])
+    return F[i, k] + F[i, DIM + k] * path_factor(F, prm, i, t - F[i, T_COL])
+
+
+@njit(**HOT)
+def advance(S, i, t):
+    """Move particle i to internal time t (a substrate also slows it, and the energy it
+    takes is booked)."""
+    F = S.p.F
+    dt = t - F[i, T_COL]
+    if dt != 0.0:
+        if SUBSTRATE == SUBSTRATE_NONE:
+            for k in range(DIM):
+                F[i, k] = flight(F, S.prm, i, k, t)
+        else:
+            s = path_factor(F, S.prm, i, dt)
+            f = speed_factor(F, S.prm, i, dt)
+            u2 = 0.0
+            for k in range(DIM):
+                F[i, k] += F[i, DIM + k] * s
+                u2 += F[i, DIM + k] * F[i, DIM + k]
+                F[i, DIM + k] *= f
+            drain(S, i, 0.5 * u2 * (1.0 - f * f))
     F[i, T_COL] = t
+
+
+@njit(**HOT)
+def drain(S, i, e):
+    """Book energy e / m (per unit mass, m the mass of i) taken by the substrate."""
+    if SUBSTRATE == SUBSTRATE_DRAG or SUBSTRATE == SUBSTRATE_COULOMB:
+        if SIZES:
+            e /= inv_mass(S.p, i)
+        b = S.x[X_DRAG_DRAINED] if SUBSTRATE == SUBSTRATE_DRAG else S.x[X_FRICTION_DRAINED]
+        y = e - b[1]
+        z = b[0] + y
+        b[1] = (z - b[0]) - y
+        b[0] = z
 
 
 @njit(**HOT)
@@ -600,22 +704,36 @@ def min_image(dx, box):
 
 
 @njit(**HOT)
-def pair_time(F, i, j, t, box, sigma2):
+def pair_time(F, prm, i, j, t, box, sigma2):
     """Collision time of i (which is at time t) with j, or inf; sigma2 is the square of
     their contact distance (1 for unit diameters).
 
     Touching or overlapping pairs that approach collide at once (returns t): an overlap
     left by round-off is never allowed to grow.
     """
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        return pair_time_coulomb(F, prm, i, j, t, box, sigma2)
     b = 0.0
     dr2 = 0.0
     dv2 = 0.0
-    for k in range(DIM):
-        dx = min_image(flight(F, j, k, t) - F[i, k], box)
-        dv = F[j, DIM + k] - F[i, DIM + k]
-        b += dx * dv
-        dr2 += dx * dx
-        dv2 += dv * dv
+    if SUBSTRATE == SUBSTRATE_NONE:
+        for k in range(DIM):
+            dx = min_image(flight(F, prm, j, k, t) - F[i, k], box)
+            dv = F[j, DIM + k] - F[i, DIM + k]
+            b += dx * dv
+            dr2 += dx * dx
+            dv2 += dv * dv
+    else:
+        # drag: both move on straight lines in the shared path variable s(t - now)
+        dtj = t - F[j, T_COL]
+        sj = path_factor(F, prm, j, dtj)
+        fj = speed_factor(F, prm, j, dtj)
+        for k in range(DIM):
+            dx = min_image(F[j, k] + F[j, DIM + k] * sj - F[i, k], box)
+            dv = F[j, DIM + k] * fj - F[i, DIM + k]
+            b += dx * dv
+            dr2 += dx * dx
+            dv2 += dv * dv
     if b >= 0.0:
         return INF
     c = dr2 - sigma2
@@ -624,7 +742,202 @@ def pair_time(F, i, j, t, box, sigma2):
     disc = b * b - dv2 * c
     if disc <= 0.0:
         return INF
-    return t + c / (-b + np.sqrt(disc))
+    if SUBSTRATE == SUBSTRATE_NONE:
+        return t + c / (-b + np.sqrt(disc))
+    return t + path_time(F, prm, i, c / (-b + np.sqrt(disc)))
+
+
+# ---- Coulomb friction: contacts on piecewise quadratic flights ---------------------------
+@njit(**HOT)
+def quartic(c4, c3, c2, c1, c0, x):
+    return (((c4 * x + c3) * x + c2) * x + c1) * x + c0
+
+
+@njit(**HOT)
+def quartic_slope(c4, c3, c2, c1, x):
+    return ((4.0 * c4 * x + 3.0 * c3) * x + 2.0 * c2) * x + c1
+
+
+@njit(**SOLVER)
+def bracketed_root(c4, c3, c2, c1, c0, lo, hi):
+    """The root of the polynomial c4 x^4 + ... + c0, monotone on [lo, hi] with a sign
+    change there, by Newton steps kept inside a shrinking bracket (bisection where
+    Newton would leave it). Returns the end of the final bracket on the side of
+    hi's sign (for a contact: the side where the pair touches)."""
+    flo = quartic(c4, c3, c2, c1, c0, lo)
+    fhi = quartic(c4, c3, c2, c1, c0, hi)
+    if fhi == 0.0:
+        return hi
+    rising = fhi > flo
+    x = 0.5 * (lo + hi)
+    for _ in range(200):
+        fx = quartic(c4, c3, c2, c1, c0, x)
+        if fx == 0.0:
+            return x
+        if (fx > 0.0) == rising:
+            hi = x
+        else:
+            lo = x
+        if hi - lo <= 4e-16 * hi:
+            break
+        d = quartic_slope(c4, c3, c2, c1, x)
+        xn = x - fx / d if d != 0.0 else lo - 1.0
+        if not (lo < xn < hi):
+            xn = 0.5 * (lo + hi)
+        if xn == x:
+            break
+        x = xn
+    return hi
+
+
+@njit(**SOLVER)
+def quadratic_roots_in(a, b, c, top):
+    """(count, x1, x2): the roots of a x^2 + b x + c in (0, top), ascending."""
+    n = 0
+    x1 = INF
+    x2 = INF
+    if a == 0.0:
+        if b != 0.0:
+            x = -c / b
+            if 0.0 < x < top:
+                return 1, x, INF
+        return 0, INF, INF
+    disc = b * b - 4.0 * a * c
+    if disc < 0.0:
+        return 0, INF, INF
+    q = -0.5 * (b + np.sqrt(disc)) if b >= 0.0 else -0.5 * (b - np.sqrt(disc))
+    r1 = q / a
+    r2 = c / q if q != 0.0 else r1
+    if r1 > r2:
+        r1, r2 = r2, r1
+    if 0.0 < r1 < top:
+        x1 = r1
+        n = 1
+    if 0.0 < r2 < top and r2 != r1:
+        if n == 0:
+            x1 = r2
+        else:
+            x2 = r2
+        n += 1
+    return n, x1, x2
+
+
+@njit(**SOLVER)
+def first_contact(c4, c3, c2, c1, c0, top):
+    """The first x in [0, top] where f(x) = c4 x^4 + ... + c0 (a pair's squared distance
+    minus sigma^2) falls from > 0 to <= 0, or inf. f is cut into pieces on which it is
+    monotone by its critical points: the roots of the cubic f', each found on a piece
+    where f' is monotone (between the roots of f'', a quadratic). No root is missed:
+    a piece where f falls through zero has its end values of opposite sign."""
+    if top <= 0.0:
+        return INF
+    if c0 <= 0.0 and c1 < 0.0:
+        return 0.0
+    # f' = 4 c4 x^3 + 3 c3 x^2 + 2 c2 x + c1; its critical points: f'' = 0
+    nq, q1, q2 = quadratic_roots_in(12.0 * c4, 6.0 * c3, 2.0 * c2, top)
+    nr = 0
+    r1 = INF
+    r2 = INF
+    r3 = INF
+    lo = 0.0
+    for piece in range(nq + 1):
+        hi = top if piece == nq else (q1 if piece == 0 else q2)
+        glo = quartic_slope(c4, c3, c2, c1, lo)
+        ghi = quartic_slope(c4, c3, c2, c1, hi)
+        if (glo < 0.0 < ghi) or (ghi < 0.0 < glo):
+            r = bracketed_root(0.0, 4.0 * c4, 3.0 * c3, 2.0 * c2, c1, lo, hi)
+            if nr == 0:
+                r1 = r
+            elif nr == 1:
+                r2 = r
+            else:
+                r3 = r
+            nr += 1
+        lo = hi
+    lo = 0.0
+    flo = c0
+    for piece in range(nr + 1):
+        if piece == nr:
+            hi = top
+        else:
+            hi = r1 if piece == 0 else (r2 if piece == 1 else r3)
+        fhi = quartic(c4, c3, c2, c1, c0, hi)
+        if flo > 0.0 and fhi <= 0.0:
+            return bracketed_root(c4, c3, c2, c1, c0, lo, hi)
+        lo = hi
+        flo = fhi
+    return INF
+
+
+@njit(**HOT)
+def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
+    """pair_time under Coulomb friction. Relative to i, j moves as D + W x + C x^2 / 2
+    while both slide (x < T1, the earlier rest), then as D' + W' y + C' y^2 / 2 with
+    the one still sliding (y = x - T1 < T2 - T1); after T2 both rest. Each piece's
+    squared distance is a quartic (first_contact)."""
+    a = prm[P_FRICTION_MU_G]
+    dtj = t - F[j, T_COL]
+    sj = path_factor(F, prm, j, dtj)
+    fj = speed_factor(F, prm, j, dtj)
+    ui = speed(F, i)
+    uj = speed(F, j) * fj
+    ti = ui / a
+    tj = uj / a
+    if ti == 0.0 and tj == 0.0:
+        return INF
+    t1 = min(ti, tj)
+    t2 = max(ti, tj)
+    # relative state at now (D, W, C) and at t1 (D', W', C'), one coordinate at a time
+    e4 = e3 = e2 = e1 = e0 = 0.0        # first piece (both sliding)
+    g4 = g3 = g2 = g1 = g0 = 0.0        # second piece (one sliding)
+    dd = ww = cc = 0.0
+    dd2 = ww2 = cc2 = 0.0
+    for k in range(DIM):
+        vi = F[i, DIM + k]
+        vj = F[j, DIM + k] * fj
+        d = min_image(F[j, k] + F[j, DIM + k] * sj - F[i, k], box)
+        w = vj - vi
+        ai = -a * vi / ui if ui > 0.0 else 0.0
+        aj = -a * vj / uj if uj > 0.0 else 0.0
+        h = 0.5 * (aj - ai)
+        e4 += h * h
+        e3 += 2.0 * w * h
+        e2 += w * w + 2.0 * d * h
+        e1 += 2.0 * d * w
+        e0 += d * d
+        dd += d * d
+        ww += w * w
+        cc += h * h
+        d2 = d + (w + h * t1) * t1
+        if ti <= tj:                     # i rests first; j slides on
+            w2 = vj * (1.0 - t1 / tj) if tj > 0.0 else 0.0
+            h2 = 0.5 * aj
+        else:
+            w2 = -vi * (1.0 - t1 / ti)
+            h2 = -0.5 * ai
+        g4 += h2 * h2
+        g3 += 2.0 * w2 * h2
+        g2 += w2 * w2 + 2.0 * d2 * h2
+        g1 += 2.0 * d2 * w2
+        g0 += d2 * d2
+        dd2 += d2 * d2
+        ww2 += w2 * w2
+        cc2 += h2 * h2
+    sigma = np.sqrt(sigma2)
+    # a piece on which the pair cannot close its gap is skipped: |D + W x + H x^2|
+    # >= |D| - |W| x - |H| x^2
+    if t1 > 0.0 and np.sqrt(dd) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
+        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1)
+        if x < INF:
+            return t + x
+    elif e0 - sigma2 <= 0.0 and e1 < 0.0:
+        return t
+    top = t2 - t1
+    if np.sqrt(dd2) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
+        x = first_contact(g4, g3, g2, g1, g0 - sigma2, top)
+        if x < INF:
+            return t + t1 + x
+    return INF
 
 
 @njit(**HOT)
@@ -665,7 +978,7 @@ def scan_cell(S, i, t, cell, best_t, best_j):
             if SIZES:
                 sigma = ri + radius(S.p, j)
                 sigma2 = sigma * sigma
-            tj = pair_time(F, i, j, t, box, sigma2)
+            tj = pair_time(F, S.prm, i, j, t, box, sigma2)
             if tj < best_t:
                 best_t = tj
                 best_j = j
@@ -676,7 +989,7 @@ def scan_cell(S, i, t, cell, best_t, best_j):
 @njit(**HOT)
 def predict_cross(S, i, t):
     """Time and code of i's next cell crossing or wall hit (code 2k / 2k + 1: leaving
-    along -k / +k; 2 DIM + ...: the wall)."""
+    along -k / +k; 2 DIM + ...: the wall; CODE_REST: friction brings it to rest)."""
     p, edges = S.p, S.g.edges
     F = p.F
     nc = S.iprm[Q_NC]
@@ -706,9 +1019,16 @@ def predict_cross(S, i, t):
             continue
         if dt < 0.0:
             dt = 0.0
+        if SUBSTRATE != SUBSTRATE_NONE:
+            dt = path_time(F, S.prm, i, dt)      # dt was the path factor s
         if dt < best:
             best = dt
             code = kc
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        rest = speed(F, i) / S.prm[P_FRICTION_MU_G]
+        if rest > 0.0 and rest <= best:
+            best = rest
+            code = CODE_REST
     return t + best, code
 
 
@@ -1080,7 +1400,7 @@ def unit_of(S, i, t, side):
     """Flat index of the unit grid square of particle i at internal time t."""
     idx = 0
     for k in range(DIM - 1, -1, -1):
-        idx = idx * side + unit_coord(flight(S.p.F, i, k, t), side)
+        idx = idx * side + unit_coord(flight(S.p.F, S.prm, i, k, t), side)
     return idx
 
 
@@ -1146,7 +1466,7 @@ def hopping_test_grid(S):
         if rank[i] < 0:
             continue
         for k in range(DIM):
-            iwork[k] = unit_coord(flight(F, i, k, t), side)
+            iwork[k] = unit_coord(flight(F, S.prm, i, k, t), side)
             work[DIM + k] = 0.0
         total = 0
         for o in range(offs.shape[0]):
@@ -1197,7 +1517,7 @@ def hop_decide(S, i):
     box = S.prm[P_BOX]
     nc = S.iprm[Q_NC]
     for k in range(DIM):
-        x = flight(F, i, k, t)
+        x = flight(F, S.prm, i, k, t)
         work[k] = x                               # x_i
         iwork[k] = np.int64(np.floor(x))          # its grid square
         work[DIM + k] = F[i, DIM + k]             # running sum of velocities
@@ -1211,7 +1531,7 @@ def hop_decide(S, i):
             if j != i:
                 inside = True
                 for k in range(DIM):
-                    d = min_image(flight(F, j, k, t) - work[k], box)
+                    d = min_image(flight(F, S.prm, j, k, t) - work[k], box)
                     gj = np.int64(np.floor(work[k] + d))
                     if gj < iwork[k] - 1 or gj > iwork[k] + 1:
                         inside = False
@@ -1228,7 +1548,7 @@ def hop_decide(S, i):
 def hop_remove(S, i):
     t = S.clock[CLOCK_T]
     p = S.p
-    advance(p.F, i, t)
+    advance(S, i, t)
     if BUDGET:
         u, r = radial(S, i)
         book_flight(S, i, u, r)
@@ -1385,7 +1705,7 @@ def pair_event(S, i, t):
             prefetch_row(I, I[j, I_BPREV])
         if I[j, I_BNEXT] >= 0:
             prefetch_row(I, I[j, I_BNEXT])
-    advance(F, j, t)
+    advance(S, j, t)
     if BUDGET:
         ui0, ri = radial(S, i)
         uj0, rj = radial(S, j)
@@ -1409,6 +1729,9 @@ def crossing_event(S, i, t):
     p = S.p
     F, I = p.F, p.I
     code = cross_code(p, i)
+    if SUBSTRATE == SUBSTRATE_COULOMB and code == CODE_REST:
+        come_to_rest(S, i)
+        return False
     if WALLS and code >= 2 * DIM:
         k = (code - 2 * DIM) >> 1
         F[i, DIM + k] = -F[i, DIM + k]
@@ -1416,6 +1739,26 @@ def crossing_event(S, i, t):
         S.cnt[C_WALLS] += 1
         return True
     return cross_cell(S, i, t, code)
+
+
+@njit(**HOT)
+def come_to_rest(S, i):
+    """Friction has stopped i (advanced to now): its velocity becomes exactly 0 (the
+    energy left by round-off is booked) and it leaves the queue, keeping a collision
+    candidate that still stands: a partner hits it at rest (the candidate was predicted
+    with this rest in the flight), and the partner may not know of it."""
+    p = S.p
+    F = p.F
+    u2 = 0.0
+    for k in range(DIM):
+        u2 += F[i, DIM + k] * F[i, DIM + k]
+        F[i, DIM + k] = 0.0
+    drain(S, i, 0.5 * u2)
+    set_cross_time(p, i, INF)
+    set_cross_code(p, i, -1)
+    jc = p.I[i, I_PARTNER]
+    if jc >= 0 and p.I[jc, I_NCOLL] != p.I[i, I_PCOUNT]:
+        set_coll_time(p, i, INF)
 
 
 @njit(**KERNEL)
@@ -1456,7 +1799,7 @@ def run(S, t_stop, max_events):
             stop_local = t_stop - S.clock[CLOCK_OFFSET]
             t = S.q.key[0]
         prefetch_next(S)
-        advance(F, i, t)
+        advance(S, i, t)
         j = -1                      # the second particle to update, if any
         full = True                 # i needs a full prediction
         collapsed = False
@@ -1554,7 +1897,7 @@ def setup(S):
 
 
 @njit(cache=True)
-def positions_at(F, clock, box, t_abs, box_wrap):
+def positions_at(F, prm, clock, box, t_abs, box_wrap):
     """Positions of all particles at absolute time t_abs (no state is changed), in the
     engine's order."""
     n = F.shape[0]
@@ -1562,10 +1905,27 @@ def positions_at(F, clock, box, t_abs, box_wrap):
     t = t_abs - clock[CLOCK_OFFSET]
     for i in range(n):
         for k in range(DIM):
-            x = flight(F, i, k, t)
+            x = flight(F, prm, i, k, t)
             if box_wrap:
                 x = x - box * np.floor(x / box)
                 if x >= box:
                     x -= box
             out[i, k] = x
+    return out
+
+
+@njit(cache=True)
+def velocities_at(F, prm, clock, t_abs):
+    """Velocities of all particles at absolute time t_abs >= each particle's own time
+    (no state is changed), in the engine's order."""
+    n = F.shape[0]
+    out = np.empty((n, DIM))
+    t = t_abs - clock[CLOCK_OFFSET]
+    for i in range(n):
+        f = 1.0
+        if SUBSTRATE != SUBSTRATE_NONE:
+            dt = t - F[i, T_COL]
+            f = speed_factor(F, prm, i, dt if dt > 0.0 else 0.0)
+        for k in range(DIM):
+            out[i, k] = F[i, DIM + k] * f
     return out

@@ -408,6 +408,10 @@ class StateView:
         ``readout("momentum_budget", t)``."""
         return self._e.readout(name, *args)
 
+    def has_readout(self, name: str) -> bool:
+        """Whether one of the engine's effects provides readout `name`."""
+        return self._e.has_readout(name)
+
     @property
     def counters(self) -> dict:
         return {k: self._e.counter(k) for k in public_counters()}
