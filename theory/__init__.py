@@ -15,7 +15,9 @@ derivation), :mod:`theory.scales` (t0, R0, E), :mod:`theory.sticky` (exact 1D r 
 :mod:`theory.scaling` (power laws in d), :mod:`theory.rough` (the cooling of rough
 particles, T_rot / T_tr), :mod:`theory.sedov` (the elastic blast as
 hydrodynamics: Sedov with the hard-disk / hard-sphere equation of state; scalar
-arguments, ``InputError``), :mod:`theory.cli` (``shock theory ...``).
+arguments, ``InputError``), :mod:`theory.substrate` (the
+shell slowed by linear drag or Coulomb friction: arrest radius, time and growth laws;
+``InputError``), :mod:`theory.cli` (``shock theory ...``).
 """
 from .asymptotics import (
     LARGE_TIME_MAX_ORDER,
@@ -46,6 +48,22 @@ from .scaling import (
     sedov_radius,
 )
 from .sedov import BlastProfile, blast_prefactor, blast_profile, max_packing_fraction
+from .substrate import (
+    arrest_exponents,
+    coulomb_arrest_radius,
+    coulomb_arrest_time,
+    coulomb_growth,
+    coulomb_growth_time,
+    coulomb_log_growth,
+    coulomb_shell_momentum,
+    coulomb_shell_radius,
+    drag_arrest_radius,
+    drag_arrest_time,
+    drag_growth,
+    drag_log_growth,
+    drag_shell_radius,
+    free_shell_radius,
+)
 from .sticky import (
     sticky_1d_collision_time,
     sticky_1d_collisions,
@@ -70,4 +88,8 @@ __all__ = [
     "crossover_time_exponent", "radial_momentum_radius", "sedov_radius",
     "radial_momentum_invariant", "ambient_crossover_time", "ambient_scaling_variables",
     "BlastProfile", "blast_prefactor", "blast_profile", "max_packing_fraction",
+    "free_shell_radius", "drag_shell_radius", "drag_arrest_radius", "drag_arrest_time",
+    "drag_growth", "drag_log_growth", "coulomb_shell_radius", "coulomb_shell_momentum",
+    "coulomb_arrest_radius", "coulomb_arrest_time", "coulomb_growth", "coulomb_log_growth",
+    "coulomb_growth_time", "arrest_exponents",
 ]
