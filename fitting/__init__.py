@@ -10,17 +10,18 @@ fit_model(model, t, R, sigma=None, window=None, d=2)
     one law, one window.
 MODELS, make_model(name, d=2), model_names()
     the registry of lmfit Models (bck, power13, power12, momentum, energy, power,
-    crossover, crossover_free, ambient).
+    crossover, crossover_free, ambient, drag_arrest, coulomb_arrest).
 local_slope, propose_windows, bootstrap, collapse_curves
 load_curve, load_curves (the curve format: shockbase.curves), bundled_datasets,
 compare_bundled(out_dir, quiet=False)
 Plots live in fitting.plotting: ``import fitting`` is enough, ``fitting.plotting`` is
 imported on first use (its matplotlib imports sit inside its functions).
 """
-from .models import (MODELS, AmbientScalingModel, BCKModel, CrossoverModel, ModelSpec,
-                     PowerLawModel, ambient_scaling, bck, crossover, log_ambient_scaling,
-                     log_bck, log_crossover, log_power_law, make_model, model_names,
-                     power_law)
+from .models import (MODELS, AmbientScalingModel, BCKModel, CoulombArrestModel,
+                     CrossoverModel, DragArrestModel, ModelSpec, PowerLawModel,
+                     ambient_scaling, bck, coulomb_arrest, crossover, drag_arrest,
+                     log_ambient_scaling, log_bck, log_coulomb_arrest, log_crossover,
+                     log_drag_arrest, log_power_law, make_model, model_names, power_law)
 from .compare import (Comparison, FitError, FitWarning, HeadToHead, ModelFit, Verdict,
                       compare_models, fit_model)
 from .gof import GoodnessOfFit, RunsTest, runs_test
@@ -35,6 +36,8 @@ from .exponents import DecayTest, EnsembleSlopes, decay_test, ensemble_local_exp
 __all__ = [
     "MODELS", "ModelSpec", "make_model", "model_names",
     "BCKModel", "PowerLawModel", "CrossoverModel", "AmbientScalingModel",
+    "DragArrestModel", "CoulombArrestModel",
+    "drag_arrest", "log_drag_arrest", "coulomb_arrest", "log_coulomb_arrest",
     "bck", "log_bck", "power_law", "log_power_law", "crossover", "log_crossover",
     "ambient_scaling", "log_ambient_scaling",
     "compare_models", "fit_model", "Comparison", "ModelFit", "FitError", "FitWarning",

@@ -28,8 +28,10 @@ from shockbase.errors import InputError
 
 __all__ = [
     "bck", "log_bck", "power_law", "log_power_law", "crossover", "log_crossover",
-    "ambient_scaling", "log_ambient_scaling",
+    "ambient_scaling", "log_ambient_scaling", "drag_arrest", "log_drag_arrest",
+    "coulomb_arrest", "log_coulomb_arrest",
     "BCKModel", "PowerLawModel", "CrossoverModel", "AmbientScalingModel",
+    "DragArrestModel", "CoulombArrestModel",
     "ModelSpec", "MODELS", "make_model", "model_names",
 ]
 
@@ -123,6 +125,45 @@ def ambient_scaling(t, lam, A, xc, beta, s=2.0, alpha=1.0 / 3.0):
     return np.exp(log_ambient_scaling(t, lam, A, xc, beta, s, alpha))
 
 
+def log_drag_arrest(t, R_inf, tau, d=2):
+    """ln R for the shell arrested by linear drag (see :func:`drag_arrest`), overflow-free:
+    through theory's ``drag_log_growth`` of ln(t/tau)."""
+    import theory  # looked up at call time, as for BCK
+
+    lt = np.log(np.asarray(t, dtype=float))
+    return np.log(R_inf) + theory.drag_log_growth(lt - np.log(tau), d)
+
+
+def drag_arrest(t, R_inf, tau, d=2):
+    """The momentum-conserving shell under linear drag (dv/dt = -v/tau on every moving
+    particle): R(t) = R_inf (1 - e^{-t/tau})^{1/(d+1)} (theory.substrate).
+
+    Early times R ~ R_inf (t/tau)^{1/(d+1)} (the free t^{1/(d+1)} law); late times R -> R_inf.
+    """
+    return np.exp(log_drag_arrest(t, R_inf, tau, d))
+
+
+def log_coulomb_arrest(t, R_star, t_star, d=2):
+    """ln R for the shell arrested by Coulomb friction (see :func:`coulomb_arrest`),
+    overflow-free: through theory's ``coulomb_log_growth`` of ln(t/t_star)."""
+    import theory
+
+    lt = np.log(np.asarray(t, dtype=float))
+    return np.log(R_star) + theory.coulomb_log_growth(lt - np.log(t_star), d)
+
+
+def coulomb_arrest(t, R_star, t_star, d=2):
+    """The momentum-conserving shell under Coulomb friction (constant deceleration along
+    the velocity of every moving particle), which stops at t_star: R(t) = R_star
+    g_d(t/t_star), with t/t_star = I_{(R/R_star)^{2d+1}}((d+1)/(2d+1), 1/2) (regularized
+    incomplete beta function) before t_star and R = R_star after (theory.substrate).
+
+    Early times R ~ R_star (a B(a, 1/2) t/t_star)^{1/(d+1)}, a = (d+1)/(2d+1) (the free
+    law); R_star - R ~ (t_star - t)^2 at the end.
+    """
+    return np.exp(log_coulomb_arrest(t, R_star, t_star, d))
+
+
 # --------------------------------------------------------------------------- helpers
 def _wls_line(x, y, w=None):
     """Weighted least-squares line y = a + b x; returns (a, b)."""
@@ -140,6 +181,26 @@ def _log_data(data, space):
         return data
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.log(data)
+
+
+def _profile_weights(lr, sigma):
+    """Weights of ln R in a profile: (R/sigma_R)^2, or 1 without sigma."""
+    return (np.ones_like(lr) if sigma is None
+            else (np.exp(lr) / np.asarray(sigma, dtype=float)) ** 2)
+
+
+def _scale_profile(lt, lr, w, log_shape, grid):
+    """Best (ln t_scale, ln R_scale) for ln R = ln R_scale + log_shape(ln t - ln t_scale)
+    over a grid of ln t_scale: at each trial the best ln R_scale is a weighted mean, so
+    the search is cheap and needs no start."""
+    ly = log_shape(lt[None, :] - grid[:, None])          # one call for the whole grid
+    lrs = np.sum(w * (lr - ly), axis=1) / np.sum(w)
+    cost = np.sum(w * (lr - lrs[:, None] - ly) ** 2, axis=1)
+    cost = np.where(np.isfinite(cost), cost, np.inf)
+    if not np.isfinite(cost).any():
+        return grid[0], 0.0
+    i = int(np.argmin(cost))                             # the first of equal minima
+    return grid[i], lrs[i]
 
 
 class _GrowthModel(Model):
@@ -208,18 +269,10 @@ class BCKModel(_GrowthModel):
         weighted mean, so the grid search is cheap and does not depend on any start."""
         lt = np.log(np.asarray(t, dtype=float))
         lr = _log_data(data, self.space)
-        w = None if sigma is None else (np.exp(lr) / np.asarray(sigma, dtype=float)) ** 2
-        w = np.ones_like(lr) if w is None else w
         span = lt[-1] - lt[0] if lt.size > 1 else 1.0
         grid = np.linspace(lt.min() - 3.0 - 0.5 * span, lt.max() + 3.0, 121)
-        best = (np.inf, grid[0], 0.0)
-        for lt0 in grid:
-            ly = _log_y_bck(lt - lt0, self.d)
-            lr0 = np.sum(w * (lr - ly)) / np.sum(w)
-            cost = np.sum(w * (lr - lr0 - ly) ** 2)
-            if np.isfinite(cost) and cost < best[0]:
-                best = (cost, lt0, lr0)
-        _, lt0, lr0 = best
+        lt0, lr0 = _scale_profile(lt, lr, _profile_weights(lr, sigma),
+                                  lambda x: _log_y_bck(x, self.d), grid)
         pars = self.make_params(R0=float(np.exp(lr0)), t0=float(np.exp(lt0)))
         return self._finish_guess(pars, **kws)
 
@@ -373,6 +426,99 @@ class AmbientScalingModel(_GrowthModel):
         return self._finish_guess(pars, **kws)
 
 
+class _ArrestModel(_GrowthModel):
+    """Common layer of the arrested shells: R = R_scale g(t/t_scale), both scales > 0,
+    started from a profile over ln t_scale."""
+
+    scale_names = ("", "")
+
+    def __init__(self, func, d, space, **kwargs):
+        self.d = float(d)
+        self.space = space
+        kwargs.setdefault("nan_policy", "raise")
+        super().__init__(func, independent_vars=["t"], **kwargs)
+        for name in self.scale_names:
+            self.set_param_hint(name, min=0.0)
+
+    def _log_shape(self, log_x):
+        raise NotImplementedError
+
+    def guess(self, data, t, sigma=None, **kws):
+        """Profile over ln t_scale from 3 e-folds before the data to 3 after (a
+        weighted mean for ln R_scale at each trial)."""
+        lt = np.log(np.asarray(t, dtype=float))
+        lr = _log_data(data, self.space)
+        grid = np.linspace(lt.min() - 3.0, lt.max() + 3.0, 121)
+        lts, lrs = _scale_profile(lt, lr, _profile_weights(lr, sigma), self._log_shape, grid)
+        rn, tn = self.scale_names
+        pars = self.make_params(**{rn: float(np.exp(lrs)), tn: float(np.exp(lts))})
+        return self._finish_guess(pars, **kws)
+
+
+@_shared_doc
+class DragArrestModel(_ArrestModel):
+    """Shell arrested by linear drag: R(t) = R_inf (1 - e^{-t/tau})^{1/(d+1)}.
+
+    Parameters: R_inf > 0 (the final radius, ((d+1) P0 tau/(rho V_d))^{1/(d+1)}),
+    tau > 0 (1/gamma: the e-folding time of the shell's momentum, and the time at which
+    the free t^{1/(d+1)} law would reach R_inf). theory.substrate derives it.
+    """
+
+    scale_names = ("R_inf", "tau")
+
+    def __init__(self, d=2, space="log", **kwargs):
+        _check_space(space)
+        dd = float(d)
+        if space == "log":
+            def drag_log(t, R_inf, tau):
+                return log_drag_arrest(t, R_inf, tau, dd)
+            func = drag_log
+        else:
+            def drag_lin(t, R_inf, tau):
+                return drag_arrest(t, R_inf, tau, dd)
+            func = drag_lin
+        super().__init__(func, dd, space, **kwargs)
+        self.formula = f"R_inf * (1 - exp(-t/tau))^(1/{self.d + 1:g})"
+
+    def _log_shape(self, log_x):
+        import theory
+
+        return theory.drag_log_growth(log_x, self.d)
+
+
+@_shared_doc
+class CoulombArrestModel(_ArrestModel):
+    """Shell arrested by Coulomb friction: R(t) = R_star g_d(t/t_star), g_d(x) the inverse
+    of x = I_{g^{2d+1}}((d+1)/(2d+1), 1/2) for x < 1 and 1 for x >= 1.
+
+    Parameters: R_star > 0 (where the shell stops, ((2d+1) P0^2/(2 mu_g rho^2
+    V_d^2))^{1/(2d+1)}), t_star > 0 (when it stops). theory.substrate derives it.
+    """
+
+    scale_names = ("R_star", "t_star")
+
+    def __init__(self, d=2, space="log", **kwargs):
+        _check_space(space)
+        dd = float(d)
+        if space == "log":
+            def coulomb_log(t, R_star, t_star):
+                return log_coulomb_arrest(t, R_star, t_star, dd)
+            func = coulomb_log
+        else:
+            def coulomb_lin(t, R_star, t_star):
+                return coulomb_arrest(t, R_star, t_star, dd)
+            func = coulomb_lin
+        super().__init__(func, dd, space, **kwargs)
+        a = f"{self.d + 1:g}/{2 * self.d + 1:g}"
+        self.formula = (f"R_star * g(t/t_star), t/t_star = I_((R/R_star)^{2 * self.d + 1:g})"
+                        f"({a}, 1/2), R = R_star after t_star")
+
+    def _log_shape(self, log_x):
+        import theory
+
+        return theory.coulomb_log_growth(log_x, self.d)
+
+
 # --------------------------------------------------------------------------- registry
 @dataclass(frozen=True)
 class ModelSpec:
@@ -428,6 +574,15 @@ MODELS: dict[str, ModelSpec] = {
         "ambient", "t^(1/3) f(t Lambda^(3/2)) ambient-temperature scaling form",
         lambda d=2, space="log": AmbientScalingModel(space=space),
         needs_lam=True, truth=lambda d: {"A": 1.0, "xc": 0.5, "beta": 0.1}),
+    "drag_arrest": ModelSpec(
+        "drag_arrest", "shell arrested by linear drag: R_inf (1 - e^(-t/tau))^(1/(d+1))",
+        lambda d=2, space="log": DragArrestModel(d=d, space=space),
+        truth=lambda d: {"R_inf": 20.0, "tau": 100.0}),
+    "coulomb_arrest": ModelSpec(
+        "coulomb_arrest", "shell arrested by Coulomb friction: R_star g_d(t/t_star), "
+        "stops at t_star",
+        lambda d=2, space="log": CoulombArrestModel(d=d, space=space),
+        truth=lambda d: {"R_star": 20.0, "t_star": 300.0}),
 }
 
 

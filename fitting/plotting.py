@@ -21,7 +21,8 @@ __all__ = ["new_figure", "save_figure", "DPI", "log_axes", "plot_fits", "plot_re
 # model names as mathtext in legends
 _MODEL_LABEL = {"bck": "BCK", "power13": r"$A\,t^{1/3}$", "power12": r"$A\,t^{1/2}$",
                 "power": r"$A\,t^{\alpha}$", "momentum": r"$A\,t^{1/(d+1)}$",
-                "energy": r"$A\,t^{2/(d+2)}$"}
+                "energy": r"$A\,t^{2/(d+2)}$", "drag_arrest": "drag arrest",
+                "coulomb_arrest": "Coulomb arrest"}
 
 
 def _ax(ax):

@@ -33,7 +33,7 @@ def test_registry_model_is_documented_and_bounded(name):
     assert m.__doc__ and "R(t)" in m.__doc__
     assert m.formula
     p = m.make_params(**MODELS[name].truth(2))
-    for pname in ("A", "R0", "t0", "tc", "xc"):
+    for pname in ("A", "R0", "t0", "tc", "xc", "R_inf", "tau", "R_star", "t_star"):
         if pname in p:
             assert p[pname].min == 0.0, f"{name}: {pname} must be bounded below by 0"
 
@@ -45,7 +45,10 @@ def test_registry_model_evaluates_far_outside_the_data(name):
     with np.errstate(over="raise", divide="raise", invalid="raise"):
         lr = m.eval(p, t=t, **_kw(name, t))
     assert np.all(np.isfinite(lr)), f"{name}: ln R not finite at extreme t: {lr}"
-    assert np.all(np.diff(lr) > 0), f"{name}: R must grow with t for these parameters"
+    # the arrested shells saturate (R_inf, R_star): R never decreases, and it grows
+    # strictly before the arrest (t <= 1 here for every model)
+    assert np.all(np.diff(lr) >= 0), f"{name}: R must not decrease with t: {lr}"
+    assert np.all(np.diff(lr[:3]) > 0), f"{name}: R must grow with t for these parameters"
 
 
 @pytest.mark.parametrize("name", list(MODELS))
