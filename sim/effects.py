@@ -592,11 +592,22 @@ FRICTION = register(Effect(
         "'energy_drained'; in the radial-momentum budget the flights carry the "
         "substrate's loss. Angular velocities (spin) feel no substrate.",
     params=(Param("mu_g", None, "velocity/time (v0/t_c in a scene, the engine's units at "
-                  "the engine)", "friction deceleration mu g", lo=0.0, lo_open=True),),
+                  "the engine)", "friction deceleration mu g", lo=0.0, lo_open=True),
+            Param("rest_length", 1e-9, "diameters", "a particle that would slide less "
+                  "than this after a collision is at rest (static friction holds it): "
+                  "motions below any resolution, which would let a particle caged by "
+                  "resting neighbours in contact collide without end", lo=0.0),
+            Param("chatter", 1000, "collisions", "a particle in this many consecutive "
+                  "collisions that each closed a gap below the collapse guard's (1e-12 "
+                  "diameters) is pressed against its partner by friction: the pair stops "
+                  "(static friction holds a sustained contact)", kind="int", lo=1)),
     flags_off={"SUBSTRATE": "none"},
     flag_values={"SUBSTRATE": ("coulomb",)},
     flags=lambda p: {"SUBSTRATE": "coulomb"},
-    float_slots={"mu_g": lambda p, core: p["mu_g"]},
+    float_slots={"mu_g": lambda p, core: p["mu_g"],
+                 "rest_speed2": lambda p, core: 2.0 * p["mu_g"] * p["rest_length"]},
+    int_slots={"chatter": lambda p, core: p["chatter"]},
+    counters=(("chatter_stops", "pairs stopped as a sustained contact (friction)"),),
     prepare=_per_time_prepare("friction", "mu_g"),
     arrays=(_DRAINED,),
     conflicts=("hopping", "drag"),

@@ -94,15 +94,15 @@ def test_cli_registers_paper_and_demo():
     assert args.figure == [3, 5] and args.scale == "quick" and args.quiet and args.workers == 1
     assert p.parse_args(["demo", "-q"]).quiet
     with pytest.raises(SystemExit):
-        p.parse_args(["paper", "--figure", "14"])
+        p.parse_args(["paper", "--figure", str(max(FIGURES) + 1)])
 
 
 def test_every_figure_is_one_complete_object():
-    assert sorted(FIGURES) == list(range(1, 14))
+    assert sorted(FIGURES) == list(range(1, 15))
     # 1-8 are the paper's figures (each once), 9-13 go beyond it
     assert sorted(f.paper_number for f in FIGURES.values() if f.paper_number) == \
         list(range(1, 9))
-    assert [n for n, f in FIGURES.items() if f.paper_number is None] == list(range(9, 14))
+    assert [n for n, f in FIGURES.items() if f.paper_number is None] == list(range(9, 15))
     names = [f.name for f in FIGURES.values()]
     assert len(set(names)) == len(names)
     for n, fig in FIGURES.items():
@@ -228,6 +228,26 @@ def test_figures_beyond_the_paper_at_tiny_scale(tmp_path):
     for n in (9, 10, 11, 12, 13):
         assert (tmp_path / "figures" / f"{FIGURES[n].name}.png").exists()
     assert_no_overlapping_tick_labels(tmp_path, range(9, 14))
+
+
+def test_figure_14_the_substrate_arrests_the_blast_where_the_shell_theory_says(tmp_path):
+    """Figure 14 at tiny scale (box 60, to 300 t_c): the blast on drag gamma = 0.1 / t_c
+    stops at the radius of the momentum-conserving shell with drag, R_inf = A
+    gamma^(-1/3), A the free law's prefactor measured on the runs without substrate
+    (no other constant), within 5 %; the two drag strengths give the exponent -1/3;
+    friction mu g = 1e-4 / (v0 t_c) arrests the blast well short of the free one."""
+    res = run_figures([14], scale="tiny", out=tmp_path, quiet=True)
+    assert res[14].ok, res[14].error
+    data = res[14].data
+    by_key = {c["key"]: c for c in data.info["curves"]}
+    drag = by_key["drag_gamma=0.1"]
+    assert drag["R_final"] / drag["R_theory"] == pytest.approx(1.0, abs=0.05)
+    row = next(v for k, v in data.numbers.items() if k.startswith("drag: exponents"))
+    assert float(row.split("R: ")[1].split()[0]) == pytest.approx(-1 / 3, abs=0.03)
+    fric = by_key["friction_mu_g=0.0001"]
+    assert fric["R_final"] < 0.9 * data.arrays["R_none"][-1]      # arrested
+    assert (tmp_path / "figures" / f"{FIGURES[14].name}.png").exists()
+    assert_no_overlapping_tick_labels(tmp_path, [14])
 
 
 @pytest.mark.bundled

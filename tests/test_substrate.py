@@ -178,7 +178,8 @@ def test_friction_contact_times_match_a_50_digit_reference(dim):
 
 def test_friction_contact_just_before_or_just_after_a_partner_stops():
     """i slides towards j at rest and stops 1e-9 short of contact (no collision), or
-    reaches contact 1e-9 (in path) before it stops (a collision at almost zero speed)."""
+    reaches contact 1e-9 (in path) before it stops (a collision at almost zero speed;
+    rest_length 0, so that no slide is too short to count)."""
     a = 0.25
     for gap, hits in ((1e-9, False), (-1e-9, True)):
         u = 0.8
@@ -186,7 +187,7 @@ def test_friction_contact_just_before_or_just_after_a_partner_stops():
         xi = np.array([10.0, 10.0])
         xj = xi + np.array([slide + 1.0 + gap, 0.0])
         eng = Engine(np.array([xi, xj]), np.array([[u, 0.0], [0.0, 0.0]]), 60.0,
-                     effects={"friction": {"mu_g": a}})
+                     effects={"friction": {"mu_g": a, "rest_length": 0.0}})
         got = first_collision_time(eng, 100.0)
         ref = reference_contact(xi, (u, 0.0), xj, (0.0, 0.0), a)
         assert (got is not None) == hits == (ref is not None)
@@ -333,3 +334,31 @@ def test_bad_substrate_input_is_one_line(effects, match):
     with pytest.raises(InputError, match="cannot be combined"):
         sim.Scene(name="x", box=30.0, phi=0.2, t_end=5.0,
                   effects={"drag": {"gamma": 0.1}, "hopping": {}})
+
+
+def test_a_blast_on_friction_runs_through_round_off_residues_of_speed():
+    """The paper's blast at a small size under friction: collisions leave speeds of
+    1e-18 whose rest would come within the clock's resolution; such a particle is at
+    rest (sim.core kernel `settle`), else a nearly tangent pair in contact repeats a
+    no-op collision at one instant until the collapse guard stops the run (this scene,
+    seed 1, did so at t = 199 t_c), and a particle with a speed of 1e-11 caged by
+    resting neighbours in contact collides without end unless it is at rest (rest_length:
+    a slide below 1e-9 diameters)."""
+    scene = sim.Scene(name="rub", box=60.0, phi=0.2, restitution=0.1, delta=1e-4,
+                      t_end=300.0, n_samples=13, seeds=(1,),
+                      effects={"friction": {"mu_g": 1e-4}},
+                      observables=("radius", "moving", "sliding", "energy",
+                                   "energy_drained"))
+    system = sim.initial.build_system(scene, 1)
+    eng = system.engine
+    eng.run_until(300.0 * system.t_c)
+    _, _, dist = closest_pair(eng.positions(), scene.box)
+    assert dist >= 1.0 - 1e-9
+    assert eng.collisions > 10000
+    assert eng.counter("chatter_stops") > 0          # pairs pressed together did stop
+    run = sim.run_scene(scene)
+    assert run.series["sliding"][-1] < run.series["moving"][-1]
+    drained, energy = run.series["energy_drained"], run.series["energy"]
+    assert np.all(np.diff(drained) >= 0) and drained[-1] > 0
+    # collisions (r = 0.1) take the rest: never more than the energy there was
+    assert np.all(energy[1:] + drained[1:] <= energy[0] + drained[0] + 1e-12)

@@ -6,8 +6,9 @@ beyond the paper (``paper_number`` None): the late-time law in 2D and its moment
 budget, hopping at late times, 3D, and the elastic blast as a control.
 """
 from . import (fig1, fig2, fig3, fig4, fig5, fig6, fig7, fig8, fig9, fig10, fig11, fig12,
-               fig13)
+               fig13, fig14)
 
 FIGURES = {m.FIGURE.number: m.FIGURE for m in (fig1, fig2, fig3, fig4, fig5, fig6, fig7,
-                                                fig8, fig9, fig10, fig11, fig12, fig13)}
+                                                fig8, fig9, fig10, fig11, fig12, fig13,
+                                                fig14)}
 __all__ = ["FIGURES"]

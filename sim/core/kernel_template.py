@@ -102,11 +102,13 @@ P_SPIN_BETA = 12
 P_SPIN_INERTIA = 13
 P_DRAG_GAMMA = 14
 P_FRICTION_MU_G = 15
-NP = 16
+P_FRICTION_REST_SPEED2 = 16
+NP = 17
 Q_NC = 0
 Q_COLLAPSE_COUNT = 1
 Q_HOPPING_EVERY = 2
-NQ = 3
+Q_FRICTION_CHATTER = 3
+NQ = 4
 C_HEAP_SIZE = 0
 C_MOVING = 1
 C_COLLISIONS = 2
@@ -126,7 +128,8 @@ C_CAL_ADVANCED = 15
 C_CAL_REBUILDS = 16
 C_PAIR_CHECKS = 17
 C_HOP_TESTS = 18
-NC_COUNTERS = 19
+C_CHATTER_STOPS = 19
+NC_COUNTERS = 20
 FL_MOVING = 1
 FL_REMOVED = 2
 FL_TYPE_I = 4
@@ -287,7 +290,27 @@ def advance(S, i, t):
                 u2 += F[i, DIM + k] * F[i, DIM + k]
                 F[i, DIM + k] *= f
             drain(S, i, 0.5 * u2 * (1.0 - f * f))
+            settle(S, i, t)
     F[i, T_COL] = t
+
+
+@njit(**HOT)
+def settle(S, i, t):
+    """Friction: a particle that would slide less than the effect's rest_length, or
+    whose rest would come less than the clock's resolution after t, is at rest now.
+    Such speeds are residues (1e-18 after an exchange of velocities; 1e-11 in a pile of
+    resting particles in contact, where a slow particle caged by its neighbours would
+    otherwise collide without end), and a contact predicted on the piece where a
+    particle rests must not come due at t while the collision rule still sees it
+    sliding."""
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        F = S.p.F
+        u = speed(F, i)
+        if u > 0.0 and (u * u < S.prm[P_FRICTION_REST_SPEED2]
+                        or t + u / S.prm[P_FRICTION_MU_G] == t):
+            for k in range(DIM):
+                F[i, DIM + k] = 0.0
+            drain(S, i, 0.5 * u * u)
 
 
 @njit(**HOT)
@@ -823,16 +846,27 @@ def quadratic_roots_in(a, b, c, top):
 
 
 @njit(**SOLVER)
-def first_contact(c4, c3, c2, c1, c0, top):
+def first_contact(c4, c3, c2, c1, c0, top, tol, dd):
     """The first x in [0, top] where f(x) = c4 x^4 + ... + c0 (a pair's squared distance
-    minus sigma^2) falls from > 0 to <= 0, or inf. f is cut into pieces on which it is
-    monotone by its critical points: the roots of the cubic f', each found on a piece
-    where f' is monotone (between the roots of f'', a quadratic). No root is missed:
-    a piece where f falls through zero has its end values of opposite sign."""
+    dd(x) minus sigma^2, dd = dd(0)) falls from > 0 to <= 0, or inf. f is cut into
+    pieces on which it is monotone by its critical points: the roots of the cubic f',
+    each found on a piece where f' is monotone (between the roots of f'', a quadratic).
+    No root is missed: a piece where f falls through zero has its end values of
+    opposite sign.
+
+    A pair in contact (f(0) <= 0) collides now only if it approaches faster than
+    round-off (f'(0) < -tol): a slower approach would not change the velocities (the
+    impulse is below their last digit) and the same contact would come due again and
+    again. Otherwise its contact is moved to its present squared distance less a few
+    units of round-off (8 eps dd): it collides once it is closer than now, so an
+    overlap left by round-off grows by no more than that per contact (a pair pressed
+    together by friction bounces on, each bounce resolved down to that size)."""
     if top <= 0.0:
         return INF
-    if c0 <= 0.0 and c1 < 0.0:
-        return 0.0
+    if c0 <= 0.0:
+        if c1 < -tol:
+            return 0.0
+        c0 = 8.0 * 2.220446049250313e-16 * dd
     # f' = 4 c4 x^3 + 3 c3 x^2 + 2 c2 x + c1; its critical points: f'' = 0
     nq, q1, q2 = quadratic_roots_in(12.0 * c4, 6.0 * c3, 2.0 * c2, top)
     nr = 0
@@ -924,17 +958,19 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         ww2 += w2 * w2
         cc2 += h2 * h2
     sigma = np.sqrt(sigma2)
+    # round-off of the approach rate 2 D.W at the speeds of the pair (first_contact)
+    eps = 32.0 * 2.220446049250313e-16
     # a piece on which the pair cannot close its gap is skipped: |D + W x + H x^2|
     # >= |D| - |W| x - |H| x^2
     if t1 > 0.0 and np.sqrt(dd) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
-        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1)
+        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1, eps * np.sqrt(dd) * max(ui, uj),
+                          dd)
         if x < INF:
             return t + x
-    elif e0 - sigma2 <= 0.0 and e1 < 0.0:
-        return t
     top = t2 - t1
     if np.sqrt(dd2) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
-        x = first_contact(g4, g3, g2, g1, g0 - sigma2, top)
+        x = first_contact(g4, g3, g2, g1, g0 - sigma2, top,
+                          eps * np.sqrt(dd2) * max(ui, uj), dd2)
         if x < INF:
             return t + t1 + x
     return INF
@@ -1712,6 +1748,9 @@ def pair_event(S, i, t):
         book_flight(S, i, ui0, ri)
         book_flight(S, j, uj0, rj)
     un = collide(S, i, j)
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        settle(S, i, t)
+        settle(S, j, t)
     if BUDGET:
         book_pair(S, i, j, ui0, uj0, ri, rj)
     I[i, I_NCOLL] += 1
@@ -1719,7 +1758,32 @@ def pair_event(S, i, t):
     S.cnt[C_COLLISIONS] += 1
     mark_moving(S, j)
     collapsed = note_collision(S, i, t, un) or note_collision(S, j, t, un)
+    if SUBSTRATE == SUBSTRATE_COULOMB:
+        chatter(S, i, j)
     return j, collapsed
+
+
+@njit(**HOT)
+def chatter(S, i, j):
+    """Friction presses two sliding particles together when their decelerations (each
+    along its own velocity) point at each other: hard particles then bounce in contact
+    without end (elastic below delta), closing no gap. After Q_FRICTION_CHATTER such
+    collisions in a row the pair stops, as static friction holds a sustained contact (the
+    idea of the TC model of Luding & McNamara 1998: a rule for collisions too frequent
+    to resolve)."""
+    I = S.p.I
+    limit = S.iprm[Q_FRICTION_CHATTER]
+    if I[i, I_RAPID] > limit or I[j, I_RAPID] > limit:
+        F = S.p.F
+        for r in range(2):
+            m = i if r == 0 else j
+            u2 = 0.0
+            for k in range(DIM):
+                u2 += F[m, DIM + k] * F[m, DIM + k]
+                F[m, DIM + k] = 0.0
+            drain(S, m, 0.5 * u2)
+            I[m, I_RAPID] = 0
+        S.cnt[C_CHATTER_STOPS] += 1
 
 
 @njit(**HOT)
