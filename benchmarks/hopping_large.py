@@ -6,9 +6,9 @@
 Scene: L = 1000, phi = 0.2, r = 0.1, delta = 1e-4 (absolute, so v0 enters through
 delta/v0), kappa = 0.2, hopping tested for a particle after each of its own collisions
 (scope "particle", every 1), t to 1e6 t_c. This is the per-particle schedule, not the
-paper's (all moving particles every 100 collisions, which paper Fig. 7 at paper scale
-runs in 25-60 s per realisation: removals keep the moving population small); the two
-schedules give different exponents (docs/effects.md). R is the mean distance of the moving
+paper's (all moving particles every 100 collisions, which figure 8 runs at paper scale;
+its cost in docs/paper.md, "Paper scale: Fig. 8"); the two schedules give different
+exponents (docs/effects.md). R is the mean distance of the moving
 particles that have not hopped. Prints a markdown table of d ln R / d ln t per
 half-decade and the number of particles removed.
 """

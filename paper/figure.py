@@ -243,7 +243,7 @@ class Figure:
     """One paper figure. Subclasses set the class attributes and implement
     :meth:`compute` and :meth:`draw`; :meth:`rows` reads the numbers."""
 
-    number: int          # the toolkit's number (shock paper --figure N)
+    number: int          # shock paper --figure N; for 1-8 the paper's own number
     paper_number: int    # the figure's number in the paper
     name: str            # file stem, e.g. "fig3_radius_bck"
     title: str

@@ -354,7 +354,7 @@ def _late_hopping_slope(box, t_end, lo):
 
 def test_hopping_with_the_papers_schedule_falls_well_below_one_third():
     """The small version of the paper's t^0.18 (L = 400, to 1e5 t_c; the paper-scale
-    run is the slow test below and Fig. 7 in docs/paper.md)."""
+    run is the slow test below and Fig. 8 in docs/paper.md)."""
     slope, removed = _late_hopping_slope(400.0, 1e5, 2e4)
     assert removed > 2000
     assert slope < 0.24, slope                              # plain: 0.34 here

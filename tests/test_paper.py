@@ -31,7 +31,7 @@ def test_tiny_figures_write_files_and_report(tmp_path):
 
 def test_the_papers_scene_is_defined_once_in_its_scene_file():
     p = bundled_scene("paper")
-    for n in (1, 2, 3, 4, 6, 7):
+    for n in (1, 2, 3, 4, 7, 8):
         fig = FIGURES[n]
         v = fig.variants_at("paper")[0]
         s = scene_for(fig, v, "paper")
@@ -52,7 +52,7 @@ def test_the_papers_scene_is_defined_once_in_its_scene_file():
 def test_paper_scale_ambient_runs_to_a_fixed_multiple_of_the_crossover():
     # each Lambda runs to t = 5 Lambda^(-3/2), i.e. the same range of t Lambda^(3/2)
     # (the collapse variable); the Lambda = 0 reference comes first and covers them all
-    scenes = [s for _, s in FIGURES[6].scenes("paper")]
+    scenes = [s for _, s in FIGURES[7].scenes("paper")]
     ref, hot = scenes[0], scenes[1:]
     assert ref.effects["ambient"]["lam"] == 0.0
     lams = [s.effects["ambient"]["lam"] for s in hot]
@@ -62,11 +62,11 @@ def test_paper_scale_ambient_runs_to_a_fixed_multiple_of_the_crossover():
         assert s.t_end * lam ** 1.5 == pytest.approx(5.0, rel=5e-3)   # 3 digits
         assert s.t_end <= ref.t_end and s.box == 1000.0
         assert (s.n_samples - 1) / math.log10(s.t_end) >= 7      # >= 7 samples per decade
-    assert 0.02 in [s.effects["ambient"]["lam"] for _, s in FIGURES[6].scenes("quick")]
+    assert 0.02 in [s.effects["ambient"]["lam"] for _, s in FIGURES[7].scenes("quick")]
 
 
 def test_paper_scale_hopping_uses_the_papers_schedule_and_large_v0():
-    scenes = [s for _, s in FIGURES[7].scenes("paper")]
+    scenes = [s for _, s in FIGURES[8].scenes("paper")]
     assert "hopping" not in scenes[0].effects              # the no-hopping reference
     system = [s for s in scenes[1:] if s.effects["hopping"]["scope"] == "system"]
     assert sorted(s.v0 for s in system) == [3.0, 10.0, 100.0]
@@ -94,15 +94,22 @@ def test_cli_registers_paper_and_demo():
     assert args.figure == [3, 5] and args.scale == "quick" and args.quiet and args.workers == 1
     assert p.parse_args(["demo", "-q"]).quiet
     with pytest.raises(SystemExit):
-        p.parse_args(["paper", "--figure", "14"])
+        p.parse_args(["paper", "--figure", str(max(FIGURES) + 1)])
 
 
 def test_every_figure_is_one_complete_object():
     assert sorted(FIGURES) == list(range(1, 14))
-    # 1-8 are the paper's figures (each once), 9-13 go beyond it
-    assert sorted(f.paper_number for f in FIGURES.values() if f.paper_number) == \
-        list(range(1, 9))
+    # 1-8 are the paper's figures under the paper's own numbers, 9-13 go beyond it
+    assert [n for n, f in FIGURES.items() if f.paper_number == n] == list(range(1, 9))
     assert [n for n, f in FIGURES.items() if f.paper_number is None] == list(range(9, 14))
+    # the three that 0.1.0 numbered 6, 7, 8 (docs/paper.md): the paper's Fig. 6 has the
+    # ambient snapshots, Fig. 7 R(t) for several Lambda, Fig. 8 the hopping
+    for n, effect, snapshots in ((6, "ambient", True), (7, "ambient", False),
+                                 (8, "hopping", False)):
+        scenes = [s for _, s in FIGURES[n].scenes("paper")]
+        assert FIGURES[n].scene == f"fig_{n}" and FIGURES[n].name.startswith(f"fig{n}_")
+        assert any(effect in s.effects for s in scenes), n
+        assert all(bool(s.snapshot_times) == snapshots for s in scenes), n
     names = [f.name for f in FIGURES.values()]
     assert len(set(names)) == len(names)
     for n, fig in FIGURES.items():
@@ -140,17 +147,17 @@ def test_draw_reads_only_the_saved_figure_data(tmp_path):
 
 
 def test_reuse_redraws_from_figure_data_without_running(tmp_path, monkeypatch):
-    first = run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True)
+    first = run_figures([3, 7], scale="tiny", out=tmp_path, quiet=True)
     assert all(o.ok for o in first.values())
     import paper.figure
 
     def no_runs(*a, **k):
         raise AssertionError("reuse ran a simulation")
     monkeypatch.setattr(paper.figure, "run_ensemble", no_runs)
-    again = run_figures([3, 6], scale="tiny", out=tmp_path, quiet=True, reuse=True)
+    again = run_figures([3, 7], scale="tiny", out=tmp_path, quiet=True, reuse=True)
     assert all(o.ok and o.reused for o in again.values())
     assert again[3].data.numbers == first[3].data.numbers
-    assert_no_overlapping_tick_labels(tmp_path, [3, 6])
+    assert_no_overlapping_tick_labels(tmp_path, [3, 7])
     # without figure data, reuse loads the saved ensembles (same scene hash) instead
     (tmp_path / "data" / "figure3.npz").unlink()
     third = run_figures([3], scale="tiny", out=tmp_path, quiet=True, reuse=True)
@@ -585,7 +592,7 @@ def drawn_tick_labels(axis):
                                     (8.0, 95.0), (60.0, 150.0), (1.5, 1e4), (3e-3, 0.4)])
 def test_log_axes_label_ticks_without_overlap(lo, hi, width):
     """The axis spans where matplotlib's default minor labels touched on the figures'
-    panels ("3×10¹4×10¹": figures 6, 12 and 13 at quick scale) keep labels apart on
+    panels ("3×10¹4×10¹": figures 7, 12 and 13 at quick scale) keep labels apart on
     both axes, and still label at least two ticks."""
     from fitting.plotting import log_axes, new_figure
     fig, axes = new_figure(1, 1, figsize=(width, width * 0.9))
@@ -600,15 +607,15 @@ def test_log_axes_label_ticks_without_overlap(lo, hi, width):
 
 def test_every_figure_draws_without_overlapping_tick_labels(tmp_path):
     """Every figure drawn from its saved figure data: no two tick labels of an axis
-    overlap. Figures 4, 7 and 8 here at the tiny scale, the other tiny ones in the tests
-    that already make them (figures 1-3, 5, 6 and 9-13), figures 9-13 also from the
+    overlap. Figures 4, 6 and 8 here at the tiny scale, the other tiny ones in the tests
+    that already make them (figures 1-3, 5, 7 and 9-13), figures 9-13 also from the
     bundled paper-scale ensembles (--reuse: nothing runs)."""
-    res = run_figures([4, 7, 8], scale="tiny", out=tmp_path / "tiny", quiet=True)
+    res = run_figures([4, 6, 8], scale="tiny", out=tmp_path / "tiny", quiet=True)
     late = run_figures(list(range(9, 14)), scale="paper", out=tmp_path / "paper",
                        quiet=True, reuse=True)
     assert all(o.ok for o in (*res.values(), *late.values()))
     assert not any(o.data.cost.get("run") for o in late.values())
-    for n in (4, 7, 8):
+    for n in (4, 6, 8):
         assert_no_overlapping_tick_labels(tmp_path / "tiny", [n])
     assert_no_overlapping_tick_labels(tmp_path / "paper", range(9, 14))
 
@@ -645,7 +652,7 @@ def test_a_curve_hidden_by_another_is_drawn_dashed_and_named_in_the_legend():
 
 
 def test_rows_below_the_paper_scale_that_differ_from_the_paper_say_so():
-    """The quick scale's -1.18 against the paper's -3/2 (figure 6) is marked as a
+    """The quick scale's -1.18 against the paper's -3/2 (figure 7) is marked as a
     quick-scale number; one that agrees, or a row that only compares, is left alone."""
     numbers = {"slope of ln t_x vs ln Lambda (paper -3/2)": "-1.18",
                "collapse exponent (paper 3/2)": "0.991 (spread 0.028)",
@@ -653,7 +660,7 @@ def test_rows_below_the_paper_scale_that_differ_from_the_paper_say_so():
                "BCK t0 (paper 35.79 ± 2.35)": "26.2 ± 3.7",
                "late exponent (paper 0.18 with hopping)": "0.341 ± 0.0018",
                "periodic": "no"}
-    rows = dict(FIGURES[6].rows(FigureData(6, "quick", {}, numbers, {}, {}, {})))
+    rows = dict(FIGURES[7].rows(FigureData(7, "quick", {}, numbers, {}, {}, {})))
     for k in ("slope of ln t_x vs ln Lambda (paper -3/2)", "collapse exponent (paper 3/2)",
               "BCK t0 (paper 35.79 ± 2.35)"):
         assert rows[k].startswith(numbers[k] + " (quick scale; the paper gives "), k
@@ -661,7 +668,7 @@ def test_rows_below_the_paper_scale_that_differ_from_the_paper_say_so():
     for k in ("BCK R0 (paper 10.30 ± 0.21)", "late exponent (paper 0.18 with hopping)",
               "periodic"):
         assert rows[k] == numbers[k], k
-    assert FIGURES[6].rows(FigureData(6, "paper", {}, numbers, {}, {}, {})) == \
+    assert FIGURES[7].rows(FigureData(7, "paper", {}, numbers, {}, {}, {})) == \
         list(numbers.items())
 
 

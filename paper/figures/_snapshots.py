@@ -1,4 +1,4 @@
-"""Snapshot figures (paper Figs. 1 and 8): shared drawing and data layout."""
+"""Snapshot figures (paper Figs. 1 and 6): shared drawing and data layout."""
 from __future__ import annotations
 
 import numpy as np
