@@ -266,7 +266,8 @@ def case_paper(args, out):
 def case_order(args, out):
     """Morton-ordered against randomly ordered input: the engine orders the particles
     itself, so both runs compute the same trajectory and any difference is the machine's
-    (identical runs here took 61 to 102 s in one evening, docs/engine-benchmarks.md).
+    (how much identical runs vary here: docs/engine-benchmarks.md, evening run of
+    2026-12-17).
     One core: alternating, best of --repeats each. With --pair: both at once, one on
     each core, then swapped, so that each pair of runs shares the same machine; the
     ratio is taken pair by pair."""

@@ -189,8 +189,8 @@ RESTITUTION_LAW = register(Effect(
 # Pade approximant in x = (u / u*)^(1/10), u* = beta^-5, valid for all impact speeds:
 # eps(x) = (1 + a1 x + a2 x^2 + a3 x^3) / (1 + b1 x + ... + b6 x^6). Its expansion
 # reproduces the series 1 - C1 x^2 + C2 x^4 + ... (C1 = 1.1534, C2 = 0.79827; Ramirez et
-# al., PRE 60, 4465, 1999); measured against a direct integration of the contact model:
-# within 6.7e-4 absolute for every x (tests/test_effects.py).
+# al., PRE 60, 4465, 1999). How close it comes to a direct integration of the contact
+# model: docs/effects.md, "Viscoelastic restitution" (checked in tests/test_effects.py).
 VISCO_PADE = {"VISCO_A1": 1.07232, "VISCO_A2": 0.574198, "VISCO_A3": 0.141552,
               "VISCO_B1": 1.07232, "VISCO_B2": 1.72765, "VISCO_B3": 1.37842,
               "VISCO_B4": 1.19449, "VISCO_B5": 0.467273, "VISCO_B6": 0.235585}

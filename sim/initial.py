@@ -195,9 +195,9 @@ def background_count(scene) -> int:
 
 
 # Bytes per recorded value while a run samples (a float object in a Python list, then
-# its array copy) and per snapshot coordinate/flag; a local worker process's own memory
-# before it builds anything (Python, numpy, numba and a loaded kernel: 169 MB measured
-# on 2026-12-21, docs/architecture.md "Guards").
+# its array copy); a local worker process's own memory before it builds anything
+# (Python, numpy, numba and a loaded kernel; the measurement behind it:
+# docs/engine-benchmarks.md, "the memory the size guards reserve").
 SAMPLE_BYTES = 64
 WORKER_BYTES = 160_000_000
 

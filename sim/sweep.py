@@ -39,8 +39,9 @@ from .scene import Scene
 
 
 INDEX_SCHEMA = "granular-shock/sweep-index/1"
-# memory of one sweep point before it runs: its Scene (0.6 KB measured), its index entry
-# and paths, with room to spare
+# memory of one sweep point before it runs: its Scene, its index entry and paths, with
+# room to spare (the Scene's size: docs/engine-benchmarks.md, "the memory the size
+# guards reserve")
 SWEEP_POINT_BYTES = 4000
 
 

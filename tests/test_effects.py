@@ -4,7 +4,7 @@ ambient temperature (E/I particle types), hopping out of the plane, the power-la
 restitution, 3D runs, and that an effect which is off is absent from the kernel.
 
 Small versions run in the default suite; the longer measurements are under -m slow.
-Measured numbers quoted in docstrings come from runs on this machine (see docs/effects.md).
+The values these runs gave, which set the asserted windows, are in docs/effects.md.
 """
 import numpy as np
 import pytest
@@ -173,11 +173,10 @@ def test_ambient_collision_rules_two_body():
 
 
 def test_ambient_crossover_ordering_small():
-    """R_I(t) / R_0(t) falls below 0.8 earlier for larger Lambda.
-
-    Measured (box 70, seeds 1, 2, t <= 160 t_c): t_x = 37.6 (Lambda 0.2), 82.1 (0.1),
-    slope -1.13. The small run cannot resolve the exponent: it asserts the ordering and
-    a generous slope window; the slow test measures the exponent."""
+    """R_I(t) / R_0(t) falls below 0.8 earlier for larger Lambda (box 70, seeds 1, 2,
+    t <= 160 t_c). The small run cannot resolve the exponent: it asserts the ordering and
+    a generous slope window; the slow test measures the exponent (the values:
+    docs/effects.md, "Ambient temperature", the small test)."""
     base = Scene(name="amb-x", box=70.0, t_end=160.0, n_samples=30, seeds=(1, 2),
                  effects={"ambient": {"lam": 0.0}})
     ts, R0 = _mean_RI(base)
@@ -200,9 +199,10 @@ def _mean_RI(scene):
 
 @pytest.mark.slow
 def test_ambient_crossover_exponent_large():
-    """Measured (box 100, seeds 1, 2, t <= 3000 t_c, 40 samples): t_x = 47.5, 93.5, 237,
-    561 for Lambda = 0.2, 0.1, 0.05, 0.025: slope -1.20 (theory: t_x ~ Lambda^(-3/2));
-    asserted within 0.4 of -3/2. Takes ~3 min."""
+    """The slope of ln t_x against ln Lambda (box 100, seeds 1, 2, t <= 3000 t_c, 40
+    samples, Lambda = 0.2 ... 0.025) within 0.4 of the theory's -3/2 (t_x ~
+    Lambda^(-3/2)); the small box keeps it above -3/2 (the values and the cost:
+    docs/effects.md, "Ambient temperature", the slow test)."""
     base = Scene(name="amb-x", box=100.0, t_end=3000.0, n_samples=40, seeds=(1, 2),
                  effects={"ambient": {"lam": 0.0}})
     ts, R0 = _mean_RI(base)
@@ -412,9 +412,10 @@ D3 = dict(name="d3", dim=3, box=50.0, t_end=1000.0, n_samples=20, seeds=(2,),
 
 
 def test_3d_scene_grows_with_radial_momentum_plateau():
-    """Measured (box 50, seed 2, r = 0.1, delta = 1e-4): over t = 100..1000 t_c the radial
-    momentum grows as t^0.10 (nearly constant; elastic would be ~t^0.5) and R ~ t^0.242
-    (momentum conservation in 3D: 1/(d+1) = 1/4)."""
+    """Box 50, seed 2, r = 0.1, delta = 1e-4: over t = 100..1000 t_c the radial momentum
+    grows far slower than the elastic t^0.5 (nearly constant) and R as t^(1/(d+1)) = t^(1/4),
+    the momentum-conserving law in 3D (the exponents measured: docs/effects.md, "Three
+    dimensions")."""
     res = run_scene(Scene(**D3))
     R, p, t = res.series["radius"], res.series["radial_momentum"], res.t
     assert np.all(np.diff(R[t >= 3]) > 0)

@@ -57,8 +57,8 @@ def test_inelastic_rods_approach_sticky_limit():
         e_err.append(abs(0.5 * np.sum(e.velocities ** 2) / e_sticky - 1))
         moved = e.particle_collisions > 0
         f_err.append(abs(e.positions()[moved].max() - front_sticky))
-    # measured: every r < 1 gives the sticky energy within ~3e-4 at t = 2000 (the
-    # cluster forgets r, as the paper says of the freely cooling gas)
+    # every r < 1 gives the sticky energy (the cluster forgets r, as the paper says of the
+    # freely cooling gas; how closely: docs/paper.md, "The physics tests' small runs")
     assert max(e_err) < 0.01, e_err
     assert max(f_err) < 1.5, f_err
     e = Engine(x, v, n * a, restitution=1.0)         # the elastic contrast
@@ -110,8 +110,8 @@ def test_radial_momentum_plateau_inelastic_vs_sqrt_growth_elastic():
         t, p = _radial_momentum(0.1, delta)          # R < L/3 throughout
         m = t >= 300
         slopes.append(np.polyfit(np.log(t[m]), np.log(p[m]), 1)[0])
-    # inelastic: the growth slows as delta -> 0 towards a plateau (measured: slopes
-    # 0.17, 0.040, 0.040 over t = 300..3000 t_c; an order of magnitude below sqrt(t))
+    # inelastic: the growth slows as delta -> 0 towards a plateau, an order of magnitude
+    # below sqrt(t) (the slopes: docs/paper.md, "The physics tests' small runs")
     assert slopes[-1] < 0.06, slopes
     assert slopes[0] > 3 * slopes[-1], slopes
 
@@ -133,10 +133,9 @@ def test_dense_rim_never_overlaps():
 
 
 def test_N_times_R_tends_to_an_r_independent_constant():
-    """Paper Fig. 4 inset: N R -> a constant independent of r < 1 at late times.
-    Measured (L = 400, seeds 1-2): N R = 650, 578 (r = 0.1) and 564, 600 (r = 0.5) at
-    t = 1.4e4, 4e4 t_c, while at t = 200 they differ by a factor 5. Most of these late
-    collisions (75-82 %) fall under the delta rule."""
+    """Paper Fig. 4 inset: N R -> a constant independent of r < 1 at late times (L = 400,
+    seeds 1-2, to 4e4 t_c), while early they differ severalfold (the values:
+    docs/paper.md, "The physics tests' small runs")."""
     nr = {}
     for r in (0.1, 0.5):
         s = Scene(name="nr", box=400.0, restitution=r, t_end=4e4, n_samples=31,

@@ -167,7 +167,8 @@ def test_closed_form_reference_against_published_numbers():
 @pytest.mark.parametrize("nu,gamma", [(3, 5.0 / 3.0), (3, 1.4), (2, 1.4), (2, 2.0), (3, 2.0),
                                       (2, 1.01), (3, 1.01), (2, 6.99), (3, 6.99), (1, 1.4)])
 def test_ideal_xi_matches_closed_form(nu, gamma):
-    """The module docstring's claim: < 1e-12 relative (measured: below 5e-14)."""
+    """The module docstring's claim: < 1e-12 relative (the measured error:
+    docs/theory.md)."""
     ref = ClosedFormSedov(nu, gamma).xi()
     assert abs(module_xi(nu, gamma) / ref - 1.0) < 1e-12
 
@@ -254,7 +255,7 @@ def test_profile_conserves_mass_and_energy(d, phi, eos):
     Energy: E = rho0 (dR/dt)^2 R^nu J with J = sigma int (G U^2/2 + P/f) x^(nu-1) dx,
     f = p/(rho e) = (2/d) Z; with dR/dt = (2/(nu+2)) R/t this is
     R = (4J/(nu+2)^2)^(-1/(nu+2)) (E t^2/rho0)^(1/(nu+2)). Simpson on n = 20000 points
-    (the profiles are smooth; measured agreement ~1e-14)."""
+    (the profiles are smooth; the measured agreement: docs/theory.md)."""
     p = blast_profile(d, phi, eos=eos, n=20000)
     z = z_hard(d, p.packing) if eos == "hard" else np.ones_like(p.x)
     x, mass = _with_centre(p.x, p.density * p.x ** (d - 1), 0.0)
@@ -272,7 +273,7 @@ def test_profile_conserves_mass_and_energy(d, phi, eos):
 @pytest.mark.parametrize("d,phi", [(2, 0.2), (3, 0.2), (2, 0.6), (3, 0.6)])
 def test_profile_satisfies_the_euler_equations(d, phi):
     """Residuals of the similarity Euler equations by central differences on the returned
-    arrays (measured: below 1e-7), G = rho/rho0, U = u/(dR/dt), P = p/(rho0 (dR/dt)^2) (R ~ t^(2/(d+2))):
+    arrays, G = rho/rho0, U = u/(dR/dt), P = p/(rho0 (dR/dt)^2) (R ~ t^(2/(d+2))):
     mass (U - x) G' + G U' + (d-1) G U/x = 0; momentum -(d/2) U + (U - x) U' + P'/G = 0;
     energy flux (G U^2/2 + P/f)(U - x) + P U = 0; EOS p = n T Z."""
     p = blast_profile(d, phi, n=20000)

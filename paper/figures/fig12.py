@@ -13,7 +13,7 @@ from . import _late
 
 MID = {"box": 120.0, "t_end": 3e4, "seeds": (1, 2), "n_samples": 37}
 LEVEL = 1e4     # beta's trend is tested on windows from here on (where it stops falling)
-C1_2D = 1.1     # 2D's measured decay rate of beta (figure 9), the yardstick of that test
+C1_2D = 1.1     # 2D's decay rate of beta (figure 9's c1, docs/asymptotics.md), that test's yardstick
 TREND_ROW = ("c1 = {c1}: {z_const:+.1f} sigma from a constant beta (chi2 {chi2_const:.3g}, "
              "{dof} dof), {z_ref:+.1f} sigma from 2D's rate")
 

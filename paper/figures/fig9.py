@@ -58,8 +58,9 @@ class Late2DFigure(Figure):
                 quick={"box": 150.0, "t_end": 3e3, "n_samples": 29},
                 paper={**PAPER_SHORT, "seeds": (1, 2)}, key="visco_delta=1e-6"),
         # the same law with a floor 10x higher and 10x lower: at 1e-5 the front's speed
-        # reaches the 25-60 delta of the long runs' last decade 100x earlier, which tells
-        # whether the floor sets it; at 1e-7 it stays above 1000 delta throughout
+        # over delta falls to that of the long runs' last decade far earlier, which tells
+        # whether the floor sets it; at 1e-7 it stays far above it (the speeds:
+        # docs/asymptotics.md, "2D", where beta stops falling)
         Variant("viscoelastic, delta = 1e-5",
                 _late.viscoelastic(1e-5),
                 paper={**PAPER_SHORT, "seeds": (1, 2)}, scales=("paper",),
