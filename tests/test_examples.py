@@ -1,0 +1,119 @@
+"""The example gallery runs: every script in examples/ is run as a user would run it
+(a fresh interpreter, `--out` a temporary folder) and what it prints or writes is
+checked against the physics or the file format, so an example cannot rot.
+
+The examples are small (boxes of 70-100 diameters, t <= 1000 t_c) and use only kernel
+configurations the rest of the suite compiles too (plain 2D, ambient, sizes)."""
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).parents[1]
+EXAMPLES = ROOT / "examples"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def run_example(name, tmp_path):
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, str(EXAMPLES / name), "--out", str(out)],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc.stdout, out
+
+
+def number(pattern, text):
+    m = re.search(pattern, text)
+    assert m, f"{pattern!r} not in:\n{text}"
+    return [float(g) for g in m.groups()]
+
+
+def assert_png(path):
+    path = Path(path)
+    assert path.is_file(), path
+    assert path.read_bytes()[:8] == PNG, path
+    assert path.stat().st_size > 10_000, path     # a drawn figure, not an empty canvas
+
+
+def figure(text):
+    m = re.search(r"figure: (\S+\.png)", text)
+    assert m, text
+    return m.group(1)
+
+
+def test_every_example_is_tested():
+    tested = {"blast_and_fit.py", "digitized_curve.py", "bidisperse_gas.py",
+              "ambient_crossover.py", "theory_check.py", "checkpoint_resume.py"}
+    assert {p.name for p in EXAMPLES.glob("*.py")} == tested
+    for p in EXAMPLES.glob("*.py"):
+        assert p.read_text().startswith('"""'), f"{p.name} needs a docstring (the gallery's text)"
+
+
+def test_blast_and_fit(tmp_path):
+    out, folder = run_example("blast_and_fit.py", tmp_path)
+    assert "2 runs, 25 samples from t = 1 to 1000 t_c" in out
+    alpha, err = number(r"alpha = ([\d.]+) \+- ([\d.]+)", out)
+    # a small box: below the paper's 0.348, far from BCK's decaying slope and from 1/2
+    assert 0.25 < alpha < 0.40 and 0 < err < 0.03, out
+    assert "verdict:" in out and "BCK vs t^{1/3} on [" in out
+    assert_png(figure(out))
+    assert (folder / "blast_fit.json").is_file() and (folder / "blast_fit.csv").is_file()
+
+
+def test_digitized_curve(tmp_path):
+    out, folder = run_example("digitized_curve.py", tmp_path)
+    alpha, err = number(r"power-law curve: alpha = ([\d.]+) \+- ([\d.]+)", out)
+    assert abs(alpha - 1 / 3) < max(4 * err, 0.01), out
+    assert "verdict: power13 preferred" in out
+    assert "log curve, whole range: preferred = None" in out
+    assert "no model fits this window" in out
+    assert "bck: parameters not identified" in out
+    assert "log curve on the power-law window" in out
+    assert (folder / "digitized_power.csv").is_file() and (folder / "digitized_power.json").is_file()
+    for png in re.findall(r"figure: (\S+\.png)", out):
+        assert_png(png)
+
+
+def test_bidisperse_gas(tmp_path):
+    out, folder = run_example("bidisperse_gas.py", tmp_path)
+    rows = dict(re.findall(r"^(\S+): R\(1000 t_c\) = .*alpha = ([\d.]+)", out, re.M))
+    assert set(rows) == {"identical", "bidisperse-small"}, out
+    for a in rows.values():
+        assert 0.25 < float(a) < 0.40, out
+    assert (folder / "bidisperse-small.toml").is_file()
+    assert_png(figure(out))
+
+
+def test_ambient_crossover(tmp_path):
+    out, _ = run_example("ambient_crossover.py", tmp_path)
+    (t_hot,) = number(r"Lambda = 0\.2: t_x = ([\d.]+) t_c", out)
+    (t_cool,) = number(r"Lambda = 0\.1: t_x = ([\d.]+) t_c", out)
+    assert 1 < t_hot < t_cool < 160, out         # a hotter background crosses over first
+    (slope,) = number(r"slope d ln t_x / d ln Lambda = (-?[\d.]+)", out)
+    assert -2.5 < slope < -0.8, out
+    assert_png(figure(out))
+
+
+def test_theory_check(tmp_path):
+    out, _ = run_example("theory_check.py", tmp_path)
+    (err,) = number(r"max \|error\| = ([\d.e+-]+)", out)
+    assert err < 1e-11, out
+    errs = [float(x) for x in re.findall(r"relative error [\d.e+-]+ at ln tau = 10, "
+                                         r"([\d.e+-]+) at ln tau = 1e4", out)]
+    assert len(errs) == 3 and errs[0] > errs[1] > errs[2] and errs[2] < 1e-10, out
+    (xi,) = number(r"xi = ([\d.]+)", out)
+    assert abs(xi - 1.583) < 0.002, out           # the hard-disk Sedov prefactor at phi 0.2
+    assert_png(figure(out))
+
+
+def test_checkpoint_resume(tmp_path):
+    out, folder = run_example("checkpoint_resume.py", tmp_path)
+    assert "stopped: status interrupted, 6 of 17 samples" in out
+    assert "bit-identical to the uninterrupted run: True" in out
+    assert "continued to t = 316.2 t_c (21 samples" in out and "kept: True" in out
+    assert (folder / "resume_longer.npz").is_file() and (folder / "resume_longer.json").is_file()
