@@ -40,3 +40,31 @@ def test_the_reference_page_is_generated_from_the_code():
         assert f"### `{eff.name}`" in page
         for p in eff.params:
             assert f"| `{p.name}` |" in page and p.doc
+
+
+def _toml_blocks(path):
+    import re
+    return re.findall(r"```toml\n(.*?)```", path.read_text(), re.S)
+
+
+def test_the_guide_scene_and_effect_blocks_are_valid_scenes():
+    """Every TOML block of the guide is a scene the toolkit accepts (an effect block
+    alone is put under a plain scene), so a renamed key or effect parameter shows here;
+    and every example or page the guide links to exists."""
+    import re
+    import tomllib
+
+    from sim.scene import Scene
+
+    guide = ROOT / "docs" / "guide"
+    blocks = [b for page in sorted(guide.glob("*.md")) for b in _toml_blocks(page)]
+    assert len(blocks) >= 7
+    for block in blocks:
+        data = tomllib.loads(block)
+        scene = Scene.from_dict({"name": "guide", **data})
+        for name in data.get("effects", {}):
+            assert name in scene.effects
+    for page in guide.glob("*.md"):
+        for link in re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", page.read_text()):
+            if "://" not in link:
+                assert (page.parent / link).exists(), f"{page.name} links to missing {link}"
