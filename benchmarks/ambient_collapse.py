@@ -3,7 +3,7 @@
     python benchmarks/ambient_collapse.py [--box 100] [--t-end 3000] [--seeds 1 2]
 
 The paper's argument (rim speed ~ t^(-2/3) meets the thermal speed Lambda v0) gives
-t_c ~ Lambda^(-3/2), i.e. a = 3/2. For each Lambda the I-cloud radius R_I(t)
+t_x ~ Lambda^(-3/2) (t_x the crossover time), i.e. a = 3/2. For each Lambda the I-cloud radius R_I(t)
 (observable radius_I, mean over seeds) is put on y = ln(R_I t^(-1/3)) against
 x = ln t + a ln Lambda; the spread of y across Lambda on a common x grid is minimised
 over a. Prints the spread at a = 3/2 and the best a. Times in t_c, lengths in diameters.

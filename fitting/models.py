@@ -332,7 +332,7 @@ class AmbientScalingModel(_GrowthModel):
     """Ambient-temperature scaling form R(t) = t^{1/3} f(t Lambda^{3/2}),
     f(x) = A [1 + (x/xc)^s]^{(beta - 1/3)/s}, with ``lam`` (Lambda) an independent variable.
 
-    Parameters: A > 0, xc > 0 the scaled crossover time (t_c = xc Lambda^{-3/2}), beta the
+    Parameters: A > 0, xc > 0 the scaled crossover time (the crossover time t_x = xc Lambda^{-3/2}), beta the
     late exponent in (-1, 2), s > 0 the sharpness (fixed unless ``vary_s``).  Curves with
     different Lambda collapse onto R t^{-1/3} versus t Lambda^{3/2}; fit them together.
     """

@@ -172,7 +172,7 @@ def test_sedov_exponent_from_energy_conservation(d):
 
 @pytest.mark.parametrize("d", [1.0, 2.0, 3.0])
 def test_crossover_time_exponent(d):
-    # V(t) = dR/dt with R = t^{1/(d+1)}; t_c solves V(t_c) = Lambda V(1)
+    # V(t) = dR/dt with R = t^{1/(d+1)}; t_x solves V(t_x) = Lambda V(1)
     Lam = np.array([1e-3, 1e-4])
     x = theory.radial_momentum_exponent(d)
     tc = (Lam) ** (1.0 / (x - 1.0))  # V ∝ t^{x-1}
@@ -181,7 +181,7 @@ def test_crossover_time_exponent(d):
     np.testing.assert_allclose(theory.ambient_crossover_time(Lam, d), tc, rtol=1e-12)
     assert theory.rim_speed_exponent(d) == pytest.approx(x - 1.0)
     if d == 2.0:
-        assert theory.crossover_time_exponent(2.0) == -1.5  # paper: t_c ~ Lambda^{-3/2}
+        assert theory.crossover_time_exponent(2.0) == -1.5  # paper: t_c ~ Lambda^{-3/2}, our t_x
 
 
 def test_ambient_scaling_variables_collapse():

@@ -125,7 +125,7 @@ def _cmd_scaling(args) -> int:
         ("radial momentum R ~ t^x (Eq. radius_scaling)", float(scaling.radial_momentum_exponent(d))),
         ("elastic (Sedov) R ~ t^x", float(scaling.sedov_exponent(d))),
         ("rim speed V ~ t^x", float(scaling.rim_speed_exponent(d))),
-        ("ambient crossover t_c ~ Lambda^x", float(scaling.crossover_time_exponent(d))),
+        ("ambient crossover t_x ~ Lambda^x", float(scaling.crossover_time_exponent(d))),
     ]
     print(f"Scaling exponents, d = {d}")
     print(_table(["law", "exponent x"], rows))

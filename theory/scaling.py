@@ -6,8 +6,9 @@
   ``E ∝ R^d V^2`` the invariant is ``R^{d/2} sqrt(E)``.
 * Elastic (Taylor-von Neumann-Sedov): ``E = const`` gives ``R ~ t^{2/(d+2)}``.
 * Ambient temperature (Sec. modifications): the rim speed ``V ~ dR/dt ~ t^{-d/(d+1)}``
-  reaches the thermal speed ``Lambda v0`` at ``t_c ~ Lambda^{-(d+1)/d}``; for d = 2 this is
-  the paper's ``t_c ~ Lambda^{-3/2}`` and the scaling form ``R = t^{1/3} f(t Lambda^{3/2})``;
+  reaches the thermal speed ``Lambda v0`` at the crossover time ``t_x ~ Lambda^{-(d+1)/d}``;
+  for d = 2 this is the paper's ``t_c ~ Lambda^{-3/2}`` (the paper's t_c; the toolkit writes
+  t_x, since its t_c is the mean collision time, the unit of time) and the scaling form ``R = t^{1/3} f(t Lambda^{3/2})``;
   in general ``R = t^{1/(d+1)} f(t Lambda^{(d+1)/d})``.
 
 Times and lengths in any units (``t_star``, ``amplitude`` carry them); exponents are
@@ -51,7 +52,7 @@ def rim_speed_exponent(d):
 
 
 def crossover_time_exponent(d):
-    """``-(d+1)/d`` in ``t_c ~ Lambda^{-(d+1)/d}`` (-3/2 for d = 2, Sec. modifications)."""
+    """``-(d+1)/d`` in ``t_x ~ Lambda^{-(d+1)/d}`` (t_x the ambient crossover time) (-3/2 for d = 2, Sec. modifications)."""
     d = check_dimension(d)
     return scalar_or_array(np.asarray(-(d + 1.0) / d))
 
@@ -77,7 +78,7 @@ def radial_momentum_invariant(R, E, d):
 
 
 def ambient_crossover_time(Lambda, d=2.0, t_star=1.0):
-    """``t_c = t_star Lambda^{-(d+1)/d}``: the time at which the rim speed
+    """``t_x = t_star Lambda^{-(d+1)/d}``: the ambient crossover time, the time at which the rim speed
     ``V = v0 (t/t_star)^{-d/(d+1)}`` has dropped to the thermal speed ``Lambda v0``."""
     L = check_positive(Lambda, "Lambda")
     return scalar_or_array(np.asarray(t_star * L ** crossover_time_exponent(d)))
