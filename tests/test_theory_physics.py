@@ -21,7 +21,7 @@ def test_scales_match_paper_formula_and_ode(d):
     sc = theory.bck_scales(E0, N, r, rho0, d)
     om = theory.unit_ball_volume(d)
     k = N * (1 - r**2)
-    # the formula as printed under Eq. radius_soln
+    # the formula as printed under Eq. (6)
     assert sc.R0 == pytest.approx(2 / k, rel=1e-15)
     assert sc.t0 == pytest.approx(1 / np.sqrt(E0 * k ** (d + 2) / (rho0 * om * 2 ** (d + 1))), rel=1e-13)
     # independent: integrate dR/dt = V from E = rho0 Omega R^d V^2/2 with E = E0 exp(-kR)

@@ -1,5 +1,5 @@
 """The sympy derivation (run here, not only once), the coefficient tables used by the
-numeric code, the paper's Eq. radius_largetime coefficient, and measured convergence
+numeric code, the paper's Eq. (7) coefficient, and measured convergence
 exponents of the truncated series against 50-digit mpmath."""
 import mpmath as mp
 import numpy as np

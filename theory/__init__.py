@@ -3,14 +3,14 @@
 Conventions used by every public function
 -----------------------------------------
 * ``y = R/R0`` dimensionless radius, ``tau = t/t0`` dimensionless time, with ``t0`` and
-  ``R0`` as defined under Eq. ``radius_soln`` (:func:`bck_scales`);
+  ``R0`` as defined under Eq. (6) (:func:`bck_scales`);
 * ``d`` the dimension, any real ``d > 0``;
 * arguments are float64 arrays broadcast like numpy ufuncs; 0-d results are numpy scalars;
 * out-of-domain input raises ``ValueError`` naming the argument
   (``"d must be positive, got -1.0"``); limits (0, inf) are returned, never NaN.
 
 Modules: :mod:`theory.bck` (F_d and its inverse), :mod:`theory.asymptotics`
-(Eqs. radius_largetime / radius_shorttime), :mod:`theory.series` (their sympy
+(Eqs. (7) / (8)), :mod:`theory.series` (their sympy
 derivation), :mod:`theory.scales` (t0, R0, E), :mod:`theory.sticky` (exact 1D r = 0),
 :mod:`theory.scaling` (power laws in d), :mod:`theory.rough` (the cooling of rough
 particles, T_rot / T_tr), :mod:`theory.sedov` (the elastic blast as

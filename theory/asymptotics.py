@@ -1,5 +1,5 @@
-"""Asymptotic solutions of Eq. ``radius_soln``: Eqs. ``radius_largetime`` and
-``radius_shorttime`` of the paper, with more terms than the paper gives.
+"""Asymptotic solutions of Eq. (6): Eqs. (7) and
+(8) of the paper, with more terms than the paper gives.
 
 The coefficients are derived symbolically in :mod:`theory.series`; the table below is
 that derivation's output (the tests re-derive it and compare exactly).
@@ -9,7 +9,7 @@ Large time, ``alpha = ln tau -> inf``, ``L = ln alpha``, ``s = d/2``::
     y = alpha - s L + (s^2 L + s)/alpha
           + (s^3 L^2/2 + (s^2 - s^3) L + s - 3 s^2/2)/alpha^2 + ...
 
-Terms are counted in the order of decreasing size; the paper's Eq. ``radius_largetime``
+Terms are counted in the order of decreasing size; the paper's Eq. (7)
 ``R/R0 = alpha [1 - (d/2) L/alpha + (d/2) L/alpha^2 + O(1/alpha^2)]`` keeps the first
 three (``alpha``, ``-s L``, ``c L/alpha``), which is ``order=3`` here, the default.
 **Finding:** the derived coefficient of ``L/alpha^2`` in the bracket is ``s^2 = d^2/4``,
@@ -22,7 +22,7 @@ Short time, ``tau -> 0``, ``q = [(d+2) tau/2]^{2/(d+2)}``::
 
     y = q [1 + b_1 q + b_2 q^2 + ...],  b_1 = -1/(s+2),  b_2 = (3s+8)/(2(s+2)^2(s+3))
 
-The paper's Eq. ``radius_shorttime`` is ``order=1`` (the bracket's leading 1), the
+The paper's Eq. (8) is ``order=1`` (the bracket's leading 1), the
 elastic Taylor-von Neumann-Sedov law; its ``O(tau^{2/(d+2)})`` correction is ``b_1 q``.
 The b_n are computed here in floating point by Lagrange inversion,
 ``b_n = [y^n] G(y)^{-(n+1)/(s+1)} / (n+1)`` with ``G(y) = sum_k (s+1) y^k/(k!(s+1+k))``,
@@ -118,7 +118,7 @@ def _check_order(order, lo, hi):
 
 @_doc
 def bck_radius_large_time(log_tau, d, order: int = PAPER_LARGE_TIME_ORDER):
-    """Large-time series of ``y = R/R0`` in ``alpha = ln tau`` -- Eq. ``radius_largetime``.
+    """Large-time series of ``y = R/R0`` in ``alpha = ln tau`` -- Eq. (7).
 
     ``order`` = number of terms kept, in the order ``alpha``, ``-s L``, ``s^2 L/alpha``,
     ``s/alpha``, ``s^3 L^2/(2 alpha^2)``, ... (``s = d/2``, ``L = ln alpha``; see
@@ -192,7 +192,7 @@ def short_time_coefficients(d, nmax: int = 8) -> np.ndarray:
 
 @_doc
 def bck_radius_short_time(tau, d, order: int = 1):
-    """Short-time series of ``y = R/R0`` in ``tau`` -- Eq. ``radius_shorttime``.
+    """Short-time series of ``y = R/R0`` in ``tau`` -- Eq. (8).
 
     ``y = q [1 + b_1 q + ... + b_{order-1} q^{order-1}]`` with
     ``q = [(d+2) tau/2]^{2/(d+2)}``. ``order=1`` (default) is the paper's leading term,

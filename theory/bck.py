@@ -1,6 +1,6 @@
 """The BCK integral ``F_d(y) = int_0^y x^{d/2} e^x dx`` and its inverse.
 
-Paper: Eq. ``radius_soln``, ``t/t0 = F_d(R/R0)``. See :mod:`theory` for conventions.
+Paper: Eq. (6), ``t/t0 = F_d(R/R0)``. See :mod:`theory` for conventions.
 
 Forward direction
 -----------------
@@ -57,7 +57,7 @@ CONVENTIONS = """
     Conventions: ``y = R/R0`` is the dimensionless radius and ``tau = t/t0`` the
     dimensionless time, with ``R0 = 2/(N(1-r^2))`` and
     ``1/t0 = sqrt(E0 [N(1-r^2)]^(d+2) / (rho0 Omega_d 2^(d+1)))`` as defined under
-    Eq. ``radius_soln`` (see :func:`theory.bck_scales`); ``d`` is the dimension, any
+    Eq. (6) (see :func:`theory.bck_scales`); ``d`` is the dimension, any
     real ``d > 0`` (``d = 1, 2, 3`` use the closed forms). Arguments are converted to
     float64 arrays and broadcast against each other like a numpy ufunc; a 0-d result
     is returned as a numpy scalar.
@@ -156,7 +156,7 @@ def bck_time_scaled(y, d):
 
 @_doc
 def bck_log_time(y, d):
-    """``ln tau = ln F_d(y)``, the log of Eq. ``radius_soln``'s right-hand side.
+    """``ln tau = ln F_d(y)``, the log of Eq. (6)'s right-hand side.
 
     Finite for every finite ``y > 0`` (no overflow: ``ln tau = y + (d/2) ln y + ln g``),
     ``-inf`` at ``y = 0``, ``inf`` at ``y = inf``. Relative error <= 1e-13 against
@@ -191,7 +191,7 @@ def bck_log_time(y, d):
 
 @_doc
 def bck_time(y, d):
-    """``tau = F_d(y) = int_0^y x^{d/2} e^x dx`` -- Eq. ``radius_soln`` (``t/t0`` as a
+    """``tau = F_d(y) = int_0^y x^{d/2} e^x dx`` -- Eq. (6) (``t/t0`` as a
     function of ``R/R0``).
 
     Computed as ``g * e^{y/2} * (y^{d/2} e^{y/2})`` from the scaled integral, so it does
@@ -244,7 +244,7 @@ def _invert(alpha: np.ndarray, tau: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 @_doc
 def bck_radius(tau, d):
-    """``y = R/R0`` solving ``F_d(y) = tau`` -- the inverse of Eq. ``radius_soln``.
+    """``y = R/R0`` solving ``F_d(y) = tau`` -- the inverse of Eq. (6).
 
     Relative error <= 1e-13 against 50-digit mpmath for ``1e-300 <= tau <= 1.8e308``
     (a numba kernel; the measured error and speed: docs/theory.md, "Accuracy and cost
@@ -281,7 +281,7 @@ def bck_radius(tau, d):
 
 @_doc
 def bck_radius_from_log_tau(log_tau, d):
-    """``y = R/R0`` solving ``ln F_d(y) = log_tau`` -- Eq. ``radius_soln`` in log form,
+    """``y = R/R0`` solving ``ln F_d(y) = log_tau`` -- Eq. (6) in log form,
     for times far beyond the float64 range of tau (tested up to ``log_tau = 1e6`` and
     beyond; any finite value works).
 

@@ -81,7 +81,7 @@ def _cmd_radius(args) -> int:
         log_tau = [float(np.log(t) - np.log(t0)) if t > 0 else -np.inf for t in ts]
     rows = [(t, R0 * y, R0 * a, R0 * b, R0 * c)
             for t, (_, y, a, b, c) in zip(ts, _radius_rows(tau, d, log_tau))]
-    print(f"BCK radius, d = {args.d}, t0 = {t0:g}, R0 = {R0:g}  (Eq. radius_soln)")
+    print(f"BCK radius, d = {args.d}, t0 = {t0:g}, R0 = {R0:g}  (Eq. (6))")
     print(_table(["t", "R exact", "R short-time (paper)", "R large-time (paper, d^2/4 fix)",
                   "R large-time (29 terms)"], rows))
     return 0
@@ -96,7 +96,7 @@ def _cmd_time(args) -> int:
         with np.errstate(over="ignore"):
             t = t0 * float(bck.bck_time(y, d))
         rows.append((R, t, float(bck.bck_log_time(y, d)) + np.log(t0)))
-    print(f"BCK time t(R), d = {args.d}, t0 = {t0:g}, R0 = {R0:g}  (Eq. radius_soln)")
+    print(f"BCK time t(R), d = {args.d}, t0 = {t0:g}, R0 = {R0:g}  (Eq. (6))")
     print(_table(["R", "t", "ln t"], rows))
     if any(np.isinf(r[1]) for r in rows):
         print("t = inf: beyond the largest float64 (1.8e308); ln t is still exact")
@@ -122,7 +122,7 @@ def _cmd_sticky(args) -> int:
 def _cmd_scaling(args) -> int:
     d = _dim(args.d)
     rows = [
-        ("radial momentum R ~ t^x (Eq. radius_scaling)", float(scaling.radial_momentum_exponent(d))),
+        ("radial momentum R ~ t^x (Eq. (11))", float(scaling.radial_momentum_exponent(d))),
         ("elastic (Sedov) R ~ t^x", float(scaling.sedov_exponent(d))),
         ("rim speed V ~ t^x", float(scaling.rim_speed_exponent(d))),
         ("ambient crossover t_x ~ Lambda^x", float(scaling.crossover_time_exponent(d))),
@@ -146,16 +146,16 @@ def _cmd_scales(args) -> int:
 def register(subparsers) -> None:
     """Add ``theory`` with its subcommands to an argparse subparsers object."""
     p = subparsers.add_parser("theory", help="BCK theory: radius, time, sticky 1D, scaling laws",
-                              description="BCK theory (Eq. radius_soln), its asymptotics, "
+                              description="BCK theory (Eq. (6)), its asymptotics, "
                               "the exact 1D sticky solution and the power laws. Without "
                               "--t0/--R0, times are tau = t/t0 and radii y = R/R0.")
     sub = p.add_subparsers(dest="theory_command", metavar="WHAT")
     sub.required = True
     d_help = "dimension d > 0 (any real; default 2)"
-    t0_help = "time scale t0 > 0 of Eq. radius_soln (default 1: t is tau = t/t0)"
-    R0_help = "length scale R0 > 0 of Eq. radius_soln (default 1: R is y = R/R0)"
+    t0_help = "time scale t0 > 0 of Eq. (6) (default 1: t is tau = t/t0)"
+    R0_help = "length scale R0 > 0 of Eq. (6) (default 1: R is y = R/R0)"
 
-    r = sub.add_parser("radius", help="R(t) from Eq. radius_soln beside its asymptotics")
+    r = sub.add_parser("radius", help="R(t) from Eq. (6) beside its asymptotics")
     r.add_argument("--d", type=float, default=2.0, help=d_help)
     r.add_argument("--t", type=float, nargs="+", required=True,
                    help="time(s) t >= 0, in the unit of t0")
@@ -163,7 +163,7 @@ def register(subparsers) -> None:
     r.add_argument("--R0", type=float, default=None, help=R0_help)
     r.set_defaults(func=_cmd_radius)
 
-    t = sub.add_parser("time", help="t(R) from Eq. radius_soln")
+    t = sub.add_parser("time", help="t(R) from Eq. (6)")
     t.add_argument("--d", type=float, default=2.0, help=d_help)
     t.add_argument("--R", type=float, nargs="+", required=True,
                    help="radius/radii R >= 0, in the unit of R0")
@@ -202,7 +202,7 @@ def demo_table() -> int:
     """Print BCK radius vs its asymptotics at a few tau (d = 2) and the 1D sticky
     solution; returns 0."""
     tau = [1e-4, 1e-2, 1.0, 1e2, 1e4, 1e8, 1e16]
-    print("BCK radius y = R/R0 against tau = t/t0, d = 2 (Eq. radius_soln)")
+    print("BCK radius y = R/R0 against tau = t/t0, d = 2 (Eq. (6))")
     print(_table(["tau", "exact", "short-time (paper)", "large-time (paper, order 3)",
                   "large-time (29 terms)"], _radius_rows(tau, 2.0)))
     print()

@@ -1,8 +1,8 @@
 """Physical scales of the BCK solution: ``t0``, ``R0``, ``E(t)`` -- the definitions under
-Eq. ``radius_soln`` and Eq. ``energy_soln`` of the paper.
+Eq. (6) and Eq. (5) of the paper.
 
 Derivation (checked in the tests): with ``E = (1/2) rho0 Omega_d R^d V^2`` (Eq. energy)
-and ``dE = -E (1-r^2) N dR`` (Eq. energy_evol), ``E = E0 exp[-N(1-r^2) R]`` and
+and ``dE = -E (1-r^2) N dR`` (Eq. (3)), ``E = E0 exp[-N(1-r^2) R]`` and
 ``R^{d/2} e^{R/R0} dR = sqrt(2 E0/(rho0 Omega_d)) dt`` with ``R0 = 2/(N(1-r^2))``, hence
 ``t/t0 = F_d(R/R0)`` with ``t0 = R0^{(d+2)/2} sqrt(rho0 Omega_d/(2 E0))``, i.e.
 ``1/t0 = sqrt(E0 [N(1-r^2)]^{d+2} / (rho0 Omega_d 2^{d+1}))`` as printed in the paper.
@@ -51,7 +51,7 @@ def _scalar(x, name, check):
 def elastic_radius(t, E0, rho0, d):
     """Elastic (``r = 1``) radius ``R(t) = [(d+2)/2 sqrt(2 E0/(rho0 Omega_d)) t]^{2/(d+2)}``
     of the same model (energy conserved; Taylor-von Neumann-Sedov ``R ~ t^{2/(d+2)}``).
-    The ``r -> 1`` limit of Eq. ``radius_shorttime`` in physical units. ``t >= 0``."""
+    The ``r -> 1`` limit of Eq. (8) in physical units. ``t >= 0``."""
     t = check_nonnegative(t, "t")
     E0 = check_positive(E0, "E0")
     rho0 = check_positive(rho0, "rho0")
@@ -83,7 +83,7 @@ class BCKScales:
     elastic: bool
 
     def radius(self, t):
-        """``R(t) = R0 y(t/t0)`` (Eq. ``radius_soln``); the elastic law when elastic."""
+        """``R(t) = R0 y(t/t0)`` (Eq. (6)); the elastic law when elastic."""
         if self.elastic:
             return elastic_radius(t, self.E0, self.rho0, self.d)
         t = check_nonnegative(t, "t")
@@ -98,12 +98,12 @@ class BCKScales:
         return self.t0 * bck_time(R / self.R0, self.d)
 
     def energy(self, R):
-        """``E(R) = E0 exp[-N(1-r^2) R] = E0 exp(-2R/R0)`` (Eq. ``energy_soln``)."""
+        """``E(R) = E0 exp[-N(1-r^2) R] = E0 exp(-2R/R0)`` (Eq. (5))."""
         return bck_energy(R, self.E0, self.N, self.r)
 
 
 def bck_scales(E0, N, r, rho0, d) -> BCKScales:
-    """``t0`` and ``R0`` from Eq. ``radius_soln``: ``R0 = 2/(N(1-r^2))``,
+    """``t0`` and ``R0`` from Eq. (6): ``R0 = 2/(N(1-r^2))``,
     ``1/t0 = sqrt(E0 [N(1-r^2)]^{d+2} / (rho0 Omega_d 2^{d+1}))``.
 
     Parameters (scalars): ``E0 > 0`` impact energy, ``N >= 0`` collisions per particle per
@@ -132,7 +132,7 @@ def bck_scales(E0, N, r, rho0, d) -> BCKScales:
 
 
 def bck_energy(R, E0, N, r):
-    """Kinetic energy of the rim ``E = E0 exp[-N(1-r^2) R]`` -- Eq. ``energy_soln``
+    """Kinetic energy of the rim ``E = E0 exp[-N(1-r^2) R]`` -- Eq. (5)
     (units of E0; R in the inverse units of N). Broadcasts; ``R >= 0``, ``N >= 0``,
     ``0 <= r <= 1``; ``r = 1`` gives ``E0`` (elastic)."""
     R = check_nonnegative(R, "R")

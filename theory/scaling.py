@@ -1,11 +1,11 @@
-"""Scaling laws as functions of the dimension d -- Eqs. ``radialmomentum``,
-``radius_scaling`` and ``lambdascaling``.
+"""Scaling laws as functions of the dimension d -- Eqs. (10),
+(11) and (13).
 
-* Radial momentum (Eq. ``radialmomentum``): ``Omega_d R^d V = const`` with ``V = dR/dt``
-  gives ``R^{d+1} ∝ t``, ``R ~ t^{1/(d+1)}`` (Eq. ``radius_scaling``); with
+* Radial momentum (Eq. (10)): ``Omega_d R^d V = const`` with ``V = dR/dt``
+  gives ``R^{d+1} ∝ t``, ``R ~ t^{1/(d+1)}`` (Eq. (11)); with
   ``E ∝ R^d V^2`` the invariant is ``R^{d/2} sqrt(E)``.
 * Elastic (Taylor-von Neumann-Sedov): ``E = const`` gives ``R ~ t^{2/(d+2)}``.
-* Ambient temperature (Sec. modifications): the rim speed ``V ~ dR/dt ~ t^{-d/(d+1)}``
+* Ambient temperature (Sec. "Effect of non-zero ambient temperature"): the rim speed ``V ~ dR/dt ~ t^{-d/(d+1)}``
   reaches the thermal speed ``Lambda v0`` at the crossover time ``t_x ~ Lambda^{-(d+1)/d}``;
   for d = 2 this is the paper's ``t_c ~ Lambda^{-3/2}`` (the paper's t_c; the toolkit writes
   t_x, since its t_c is the mean collision time, the unit of time) and the scaling form ``R = t^{1/3} f(t Lambda^{3/2})``;
@@ -34,7 +34,7 @@ __all__ = [
 
 
 def radial_momentum_exponent(d):
-    """``1/(d+1)`` in ``R ~ t^{1/(d+1)}`` (Eq. ``radius_scaling``; 1/3 for d = 2)."""
+    """``1/(d+1)`` in ``R ~ t^{1/(d+1)}`` (Eq. (11); 1/3 for d = 2)."""
     d = check_dimension(d)
     return scalar_or_array(np.asarray(1.0 / (d + 1.0)))
 
@@ -52,13 +52,14 @@ def rim_speed_exponent(d):
 
 
 def crossover_time_exponent(d):
-    """``-(d+1)/d`` in ``t_x ~ Lambda^{-(d+1)/d}`` (t_x the ambient crossover time) (-3/2 for d = 2, Sec. modifications)."""
+    """``-(d+1)/d`` in ``t_x ~ Lambda^{-(d+1)/d}`` (t_x the ambient crossover
+    time; -3/2 for d = 2, paper Sec. "Effect of non-zero ambient temperature")."""
     d = check_dimension(d)
     return scalar_or_array(np.asarray(-(d + 1.0) / d))
 
 
 def radial_momentum_radius(t, d, amplitude=1.0):
-    """``R = amplitude * t^{1/(d+1)}`` (Eq. ``radius_scaling``)."""
+    """``R = amplitude * t^{1/(d+1)}`` (Eq. (11))."""
     t = check_nonnegative(t, "t")
     return scalar_or_array(np.asarray(amplitude * t ** radial_momentum_exponent(d)))
 
@@ -85,7 +86,7 @@ def ambient_crossover_time(Lambda, d=2.0, t_star=1.0):
 
 
 def ambient_scaling_variables(t, R, Lambda, d=2.0):
-    """Collapse variables of Eq. ``lambdascaling``: ``x = t Lambda^{(d+1)/d}`` and
+    """Collapse variables of Eq. (13): ``x = t Lambda^{(d+1)/d}`` and
     ``f = R t^{-1/(d+1)}`` (d = 2: ``t Lambda^{3/2}``, ``R t^{-1/3}``). Returns ``(x, f)``."""
     t = check_positive(t, "t")
     R = check_nonnegative(R, "R")

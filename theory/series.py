@@ -7,9 +7,9 @@ checks that the table agrees with it exactly (rational arithmetic).
 
 Notation (as everywhere in :mod:`theory`): ``y = R/R0`` the dimensionless radius,
 ``tau = t/t0`` the dimensionless time, ``d`` the dimension, ``s = d/2``, and
-``F_d(y) = int_0^y x^s e^x dx = tau``  (Eq. ``radius_soln`` of the paper).
+``F_d(y) = int_0^y x^s e^x dx = tau``  (Eq. (6) of the paper).
 
-Large time (Eq. ``radius_largetime``)
+Large time (Eq. (7))
 -------------------------------------
 Write ``alpha = ln tau``, ``L = ln alpha``, ``eps = 1/alpha``. Integrating by parts,
 ``F_d(y) = y^s e^y g(y)`` with ``g(y) ~ sum_k (-1)^k s(s-1)...(s-k+1) y^(-k)``, so
@@ -28,7 +28,7 @@ so in the paper's form ``R/R0 = alpha [1 - (d/2) L/alpha + (d^2/4) L/alpha^2 +
 (d/2)/alpha^2 + ...]``. The paper prints ``(d/2) L/alpha^2``; that equals ``(d^2/4)``
 only for ``d = 2`` (the BCK experiment) -- see :func:`paper_discrepancy`.
 
-Short time (Eq. ``radius_shorttime``)
+Short time (Eq. (8))
 -------------------------------------
 With ``q = [(s+1) tau]^(1/(s+1)) = [(d+2) tau/2]^(2/(d+2))``, ``(s+1) F_d(y) =
 y^(s+1) G(y)``, ``G(y) = sum_k (s+1) y^k / (k! (s+1+k))``, so ``q = y G(y)^(1/(s+1))``
@@ -155,7 +155,7 @@ def short_time_coefficients(nmax: int = 6) -> list[sp.Expr]:
 
 def paper_discrepancy() -> sp.Expr:
     """Derived minus printed coefficient of ``ln(alpha)/alpha^2`` in the bracket of
-    Eq. ``radius_largetime``, as a function of ``d``: ``d^2/4 - d/2 = d(d-2)/4``.
+    Eq. (7), as a function of ``d``: ``d^2/4 - d/2 = d(d-2)/4``.
     Zero only for ``d = 2`` (and the excluded ``d = 0``)."""
     d = sp.Symbol("d", positive=True)
     derived = large_time_coefficients(1)[(1, 1)].subs(s, d / 2)

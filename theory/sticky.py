@@ -1,5 +1,5 @@
 """Exact solution of the 1D sticky (``r = 0``) problem -- Sec. "BCK model and Analysis",
-the equation after Eq. ``radialmomentum``'s motivation (unlabelled in the paper).
+the equation after Eq. (10)'s motivation (unlabelled in the paper).
 
 Particles of mass ``m`` at spacing ``a``; one gets velocity ``v0`` and coalesces with each
 particle it meets. After ``k`` collisions: mass ``(k+1) m``, position ``R = k a``,
