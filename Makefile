@@ -4,8 +4,9 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.docs-installed
 
-.PHONY: demo test test-install test-slow bench clean
+.PHONY: demo test test-install test-slow bench docs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -31,6 +32,15 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/fitting_errors.py
 	$(BIN)/python benchmarks/engine.py
 	$(BIN)/python benchmarks/effects.py
+
+# the guide, the reference, the API and the executed example gallery as HTML in
+# build/docs/html (installs the docs extra: sphinx, myst-parser); not part of `make test`
+$(DOCS_STAMP): $(STAMP)
+	$(BIN)/python -m pip install -q -e '.[docs]'
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	$(BIN)/python docs/build_docs.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

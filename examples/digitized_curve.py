@@ -42,7 +42,8 @@ alpha, err = comp["power"].params["alpha"]
 print(f"power-law curve: alpha = {alpha:.4f} +- {err:.4f} (truth 1/3)")
 print("  verdict:", comp.verdict.text)
 print("  " + comp.head_to_head.text)
-print("  figure:", comp.write(out, stem="digitized_power")["png"])
+files = comp.write(out, stem="digitized_power_fit", figure=False)    # CSV and JSON only
+print("  fit table and everything else:", files["json"])
 
 # 2. a logarithmic curve, 25 points over 1-3000 with 3 % noise, fitted unweighted
 t = np.logspace(0, np.log10(3000), 25)

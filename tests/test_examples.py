@@ -4,6 +4,7 @@ checked against the physics or the file format, so an example cannot rot.
 
 The examples are small (boxes of 70-100 diameters, t <= 1000 t_c) and use only kernel
 configurations the rest of the suite compiles too (plain 2D, ambient, sizes)."""
+import json
 import os
 import re
 import subprocess
@@ -75,8 +76,9 @@ def test_digitized_curve(tmp_path):
     assert "bck: parameters not identified" in out
     assert "log curve on the power-law window" in out
     assert (folder / "digitized_power.csv").is_file() and (folder / "digitized_power.json").is_file()
-    for png in re.findall(r"figure: (\S+\.png)", out):
-        assert_png(png)
+    fit = json.loads((folder / "digitized_power_fit.json").read_text())
+    assert fit["verdict"]["preferred"] == "power13"
+    assert_png(figure(out))
 
 
 def test_bidisperse_gas(tmp_path):
