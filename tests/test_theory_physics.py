@@ -21,7 +21,7 @@ def test_scales_match_paper_formula_and_ode(d):
     sc = theory.bck_scales(E0, N, r, rho0, d)
     om = theory.unit_ball_volume(d)
     k = N * (1 - r**2)
-    # the formula as printed under Eq. radius_soln
+    # the formula as printed under Eq. (6)
     assert sc.R0 == pytest.approx(2 / k, rel=1e-15)
     assert sc.t0 == pytest.approx(1 / np.sqrt(E0 * k ** (d + 2) / (rho0 * om * 2 ** (d + 1))), rel=1e-13)
     # independent: integrate dR/dt = V from E = rho0 Omega R^d V^2/2 with E = E0 exp(-kR)
@@ -172,7 +172,7 @@ def test_sedov_exponent_from_energy_conservation(d):
 
 @pytest.mark.parametrize("d", [1.0, 2.0, 3.0])
 def test_crossover_time_exponent(d):
-    # V(t) = dR/dt with R = t^{1/(d+1)}; t_c solves V(t_c) = Lambda V(1)
+    # V(t) = dR/dt with R = t^{1/(d+1)}; t_x solves V(t_x) = Lambda V(1)
     Lam = np.array([1e-3, 1e-4])
     x = theory.radial_momentum_exponent(d)
     tc = (Lam) ** (1.0 / (x - 1.0))  # V ∝ t^{x-1}
@@ -181,7 +181,7 @@ def test_crossover_time_exponent(d):
     np.testing.assert_allclose(theory.ambient_crossover_time(Lam, d), tc, rtol=1e-12)
     assert theory.rim_speed_exponent(d) == pytest.approx(x - 1.0)
     if d == 2.0:
-        assert theory.crossover_time_exponent(2.0) == -1.5  # paper: t_c ~ Lambda^{-3/2}
+        assert theory.crossover_time_exponent(2.0) == -1.5  # paper: t_c ~ Lambda^{-3/2}, our t_x
 
 
 def test_ambient_scaling_variables_collapse():
