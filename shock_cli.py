@@ -48,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    if not getattr(args, "quiet", False) and sys.stderr.isatty():
+    if not getattr(args, "quiet", False):
         _announce_compilation()
     with signals.stop_on_signals():
         try:
@@ -65,21 +65,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _announce_compilation() -> None:
-    """Print the kernels' first-compilation notices (one line each) on stderr; like the
-    progress bars, only on a terminal, so that logs and error output stay as they were."""
-    import logging
+    """Print the kernels' first-compilation notices (one line each) on stderr, on a
+    terminal or not: a minute without output needs its reason in a log too."""
+    from sim.core.build import announce_on_stderr
 
-    class Stderr(logging.StreamHandler):
-        """Writes to the sys.stderr of the moment (it may be replaced after set-up)."""
-        stream = property(lambda self: sys.stderr, lambda self, value: None)
-
-    log = logging.getLogger("granular_shock.kernels")
-    if not log.handlers:
-        handler = Stderr()
-        handler.setFormatter(logging.Formatter("shock: %(message)s"))
-        log.addHandler(handler)
-        log.setLevel(logging.INFO)
-        log.propagate = False
+    announce_on_stderr()
 
 
 def _one_line(exc) -> str:

@@ -58,6 +58,23 @@ def run_figures(figures=None, scale="quick", out="results/paper", quiet=False,
     check_writable(ctx.figdir / "figure.png", "figure")
     check_writable(ctx.data_dir / "figure.npz", "figure data")
     check_saved_ensembles([FIGURES[n] for n in numbers], ctx)
+    with _precompile(numbers, scale, executor, reuse, workers):
+        return _make(numbers, ctx, scale, out, reuse, log)
+
+
+def _precompile(numbers, scale, executor, reuse, workers):
+    """The figures' kernels compiled ahead in background processes, on local processes
+    only (a cluster's workers compile their own) and not when reusing saved results."""
+    from contextlib import nullcontext
+
+    from sim.precompile import Precompile
+
+    if executor is not None or reuse:
+        return nullcontext()
+    return Precompile([s for n in numbers for _, s in FIGURES[n].scenes(scale)], workers)
+
+
+def _make(numbers, ctx, scale, out, reuse, log) -> dict:
     outcomes = {}
     t_all = time.perf_counter()
     for i, n in enumerate(numbers):

@@ -17,17 +17,14 @@ def _fake(folder, name, age):
     return p, c
 
 
-def test_a_new_kernel_prunes_the_least_recently_used_and_is_announced(tmp_path, monkeypatch,
-                                                                       caplog):
+def test_a_new_kernel_prunes_the_least_recently_used(tmp_path, monkeypatch):
     folder = tmp_path / "k"
     monkeypatch.setenv("SHOCK_KERNEL_DIR", str(folder))
     monkeypatch.setattr(build, "_LOADED", {})
     monkeypatch.setattr(build, "KEEP_KERNELS", 2)
     build.kernel_dir()
     old = [_fake(folder, f"old{i}", i) for i in range(3)]      # old2 is the newest
-    with caplog.at_level(logging.INFO, logger="granular_shock.kernels"):
-        module = build.load_kernels(build.KernelConfig())
-    assert "compiling the event-driven kernel for d2_periodic" in caplog.text
+    module = build.load_kernels(build.KernelConfig())
     kept = {p.stem for p in build.cached_kernels(folder)}
     assert kept == {"_shock_kernel_old2", module.__name__}
     for p, c in old[:2]:
@@ -51,3 +48,103 @@ def test_shock_cache_shows_and_clears(tmp_path, monkeypatch, capsys):
     assert build.cached_kernels(folder) == []
     with pytest.raises(SystemExit):
         shock_cli.main(["cache", "purge"])
+
+
+class _Dispatcher:
+    """Stands for a Numba dispatcher: compile(sig) records its call and, as Numba's
+    cache does, leaves an index file for the module; `pause` (s) widens the window in
+    which two processes could compile at once."""
+
+    def __init__(self, module, log, pause=0.0):
+        self.module, self.log, self.pause = module, log, pause
+        self.sigs = []
+
+    def compile(self, sig):
+        import time
+        with open(self.log, "a") as fh:
+            fh.write(f"start {os.getpid()}\n")
+        time.sleep(self.pause)
+        self.sigs.append(sig)
+        cache = os.path.join(os.path.dirname(self.module.__file__), "__pycache__")
+        os.makedirs(cache, exist_ok=True)
+        open(os.path.join(cache, f"{self.module.__name__}.run-1.py311.nbi"), "w").close()
+        with open(self.log, "a") as fh:
+            fh.write(f"end {os.getpid()}\n")
+
+
+def _fake_module(folder, name="_shock_kernel_fake_000"):
+    import types
+    (folder / f"{name}.py").write_text("")
+    m = types.ModuleType(name)
+    m.__file__ = str(folder / f"{name}.py")
+    return m
+
+
+def test_a_first_compilation_is_announced_before_and_after_and_a_cached_one_is_not(
+        tmp_path, monkeypatch, caplog):
+    import numpy as np
+    monkeypatch.setattr(build, "_COMPILED", set())
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr("numba.core.config.CACHE_DIR", "")
+    module = _fake_module(tmp_path)
+    spy = _Dispatcher(module, tmp_path / "log")
+    cfg = build.KernelConfig(dim=3)
+    with caplog.at_level(logging.INFO, logger="granular_shock.kernels"):
+        assert build.compile_entry_points(cfg, module, [(spy, (np.zeros(3), 1.0, 2))])
+    lines = [r.getMessage() for r in caplog.records]
+    assert len(lines) == 2 and all("\n" not in m for m in lines)
+    assert lines[0].startswith("compiling the event-driven kernel for d3_periodic")
+    assert "about a minute" in lines[0]
+    assert lines[1].startswith("compiled the kernel for d3_periodic") and " s" in lines[1]
+    assert tuple(map(str, spy.sigs[0])) == ("array(float64, 1d, C)", "float64", "int64")
+    caplog.clear()
+    assert not build.compile_entry_points(cfg, module, [(spy, (np.zeros(3),))])
+    monkeypatch.setattr(build, "_COMPILED", set())      # a new process: cache found
+    with caplog.at_level(logging.INFO, logger="granular_shock.kernels"):
+        assert not build.compile_entry_points(cfg, module, [(spy, (np.zeros(3),))])
+    assert caplog.records == []
+
+
+def _compile_in_child(folder, log):
+    build._COMPILED.clear()
+    module = _fake_module(folder)
+    fresh = build.compile_entry_points(build.KernelConfig(), module,
+                                       [(_Dispatcher(module, log, pause=0.3), ())])
+    with open(log, "a") as fh:
+        fh.write(f"fresh={fresh} {os.getpid()}\n")
+
+
+def test_processes_that_need_the_same_kernel_compile_it_one_at_a_time(tmp_path):
+    import multiprocessing as mp
+    _fake_module(tmp_path)
+    log = tmp_path / "log"
+    procs = [mp.get_context("fork").Process(target=_compile_in_child, args=(tmp_path, log))
+             for _ in range(3)]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(60)
+    assert [p.exitcode for p in procs] == [0, 0, 0]
+    events = log.read_text().split()[0::2]
+    # one at a time (the others wait for the lock); the first compiles, the others load
+    # what it left in the cache (Numba's compile(sig) then loads instead of compiling)
+    assert events == ["start", "end", "fresh=True"] + ["start", "end", "fresh=False"] * 2
+
+
+def test_the_kernel_cache_under_numba_cache_dir_is_found_and_cleared(tmp_path, monkeypatch):
+    from numba.core import caching
+    folder = tmp_path / "k"
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(folder))
+    build.kernel_dir()
+    numba_dir = tmp_path / "numba"
+    monkeypatch.setattr("numba.core.config.CACHE_DIR", str(numba_dir))
+    p = folder / "_shock_kernel_x.py"
+    p.write_text("")
+    sub = numba_dir / caching._CacheLocator.get_suitable_cache_subpath(str(p))
+    sub.mkdir(parents=True)
+    assert not build.is_compiled("_shock_kernel_x", folder)
+    (sub / "_shock_kernel_x.run-1.py311.nbi").write_text("")
+    (sub / "_shock_kernel_x.run-1.py311.1.nbc").write_text("")
+    assert build.is_compiled("_shock_kernel_x", folder)
+    assert build.clear_cache() == 3
+    assert not any(sub.iterdir())

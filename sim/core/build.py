@@ -18,6 +18,8 @@ import os
 import re
 import sys
 import tempfile
+import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,6 +33,7 @@ from .state import CLOCK_OFFSET, CLOCK_T, STATUS, counter_names, flag_bits, layo
 _TEMPLATE = Path(__file__).with_name("kernel_template.py")
 _BLOCK = re.compile(r"# ---- CONFIGURATION.*?# ---- END CONFIGURATION ----", re.S)
 _LOADED: dict = {}
+_COMPILED: set = set()      # kernel modules whose entry points this process compiled or loaded
 
 
 @dataclass(frozen=True)
@@ -290,13 +293,35 @@ def cached_kernels(folder=None) -> list[Path]:
     return sorted(mods, key=lambda p: p.stat().st_mtime, reverse=True)
 
 
+def numba_cache_dirs(folder) -> list[Path]:
+    """Where Numba keeps the compiled code of the modules in `folder`: its
+    ``__pycache__``, and, when $NUMBA_CACHE_DIR is set, Numba's folder for `folder`
+    under it (which Numba then uses instead)."""
+    folder = Path(folder)
+    dirs = [folder / "__pycache__"]
+    from numba.core import caching, config
+
+    if config.CACHE_DIR:
+        sub = caching._CacheLocator.get_suitable_cache_subpath(str(folder / "k.py"))
+        dirs.append(Path(config.CACHE_DIR) / sub)
+    return dirs
+
+
+def is_compiled(name: str, folder=None) -> bool:
+    """Whether the kernel module `name` in the kernel folder has compiled code in
+    Numba's cache (an index file of one of its functions)."""
+    folder = kernel_dir() if folder is None else Path(folder)
+    return any(any(d.glob(f"{name}.*.nbi")) for d in numba_cache_dirs(folder))
+
+
 def remove_kernels(paths) -> int:
-    """Delete generated kernel modules and their Numba cache files; returns how many
-    files went."""
+    """Delete generated kernel modules, their compile locks and their Numba cache files;
+    returns how many files went."""
     gone = 0
     for path in paths:
         path = Path(path)
-        for f in [path, *(path.parent / "__pycache__").glob(f"{path.stem}.*")]:
+        cache = [f for d in numba_cache_dirs(path.parent) for f in d.glob(f"{path.stem}.*")]
+        for f in [path, path.with_suffix(".lock"), *cache]:
             try:
                 f.unlink()
                 gone += 1
@@ -312,11 +337,32 @@ def clear_cache() -> int:
 
 
 def load_kernels(cfg: KernelConfig):
-    """The kernel module for `cfg` (generated, imported and cached on first use). A
-    configuration compiled for the first time is announced on the logger
-    ``granular_shock.kernels`` (the CLI prints it), since Numba takes about a minute."""
-    if cfg in _LOADED:
-        return _LOADED[cfg]
+    """The kernel module for `cfg` (generated and imported on first use in this process;
+    its functions are compiled by :func:`compile_entry_points`, the engine's first
+    step)."""
+    if cfg not in _LOADED:
+        _LOADED[cfg] = _load(cfg)
+    for names in _RECORDERS:
+        names.append(_LOADED[cfg].__name__)
+    return _LOADED[cfg]
+
+
+_RECORDERS: list = []
+
+
+@contextmanager
+def recording():
+    """A list that collects the names of the kernel modules loaded in the block (e.g.
+    by the engines a scene builds)."""
+    names: list = []
+    _RECORDERS.append(names)
+    try:
+        yield names
+    finally:
+        _RECORDERS.remove(names)
+
+
+def _load(cfg: KernelConfig):
     src = source(cfg)
     digest = hashlib.sha256(src.encode()).hexdigest()[:12]
     name = f"_shock_kernel_{cfg.tag}_{digest}"
@@ -330,15 +376,78 @@ def load_kernels(cfg: KernelConfig):
         remove_kernels(cached_kernels(folder)[KEEP_KERNELS:])
     else:
         os.utime(path, None)             # most recently used (pruning keeps it)
-    if not any((folder / "__pycache__").glob(f"{name}.*.nbi")):
-        LOG.info("compiling the event-driven kernel for %s (first use of this "
-                 "configuration: about a minute; cached in %s)", cfg.tag, folder)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     spec.loader.exec_module(module)
-    _LOADED[cfg] = module
     return module
+
+
+@contextmanager
+def _compile_lock(path: Path):
+    """An exclusive lock on `path` (flock) for as long as the block runs: the
+    processes that need the same kernel compile it one at a time, so the second finds
+    the first's cache instead of compiling it again and writing the same cache files."""
+    try:
+        import fcntl
+    except ImportError:                  # pragma: no cover - no flock (Windows)
+        yield
+        return
+    with open(path, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def compile_entry_points(cfg: KernelConfig, module, calls) -> bool:
+    """Compile the kernel `module`'s entry points, or load them from Numba's cache, for
+    the argument values of `calls` ((dispatcher, args) pairs), before any of them runs.
+    Processes that need the same module wait for each other (one compiles, the rest
+    load its cache). A module compiled for the first time is announced on the logger
+    ``granular_shock.kernels`` in one line before (which configuration, about how
+    long) and one after (how long it took); the CLI prints them on stderr. Returns
+    whether this call compiled it."""
+    if module.__name__ in _COMPILED:
+        return False
+    from numba import typeof
+
+    folder = Path(module.__file__).parent
+    with _compile_lock(folder / f"{module.__name__}.lock"):
+        fresh = not is_compiled(module.__name__, folder)
+        t0 = time.perf_counter()
+        if fresh:
+            LOG.info("compiling the event-driven kernel for %s (first use of this "
+                     "configuration: about a minute; cached in %s)", cfg.tag, folder)
+        for fn, args in calls:
+            fn.compile(tuple(typeof(a) for a in args))
+        if fresh:
+            LOG.info("compiled the kernel for %s in %.0f s", cfg.tag,
+                     time.perf_counter() - t0)
+    _COMPILED.add(module.__name__)
+    return fresh
+
+
+def announce_on_stderr() -> None:
+    """Print the kernels' compilation notices (logger ``granular_shock.kernels``) on
+    stderr, one line each, prefixed "shock: " (the CLI's, unless -q; its worker
+    processes' too)."""
+    class Stderr(logging.StreamHandler):
+        """Writes to the sys.stderr of the moment (it may be replaced after set-up)."""
+        stream = property(lambda self: sys.stderr, lambda self, value: None)
+
+    if not LOG.handlers:
+        handler = Stderr()
+        handler.setFormatter(logging.Formatter("shock: %(message)s"))
+        LOG.addHandler(handler)
+        LOG.setLevel(logging.INFO)
+        LOG.propagate = False
+
+
+def announcing() -> bool:
+    """Whether this process prints the compilation notices (:func:`announce_on_stderr`)."""
+    return bool(LOG.handlers) and LOG.isEnabledFor(logging.INFO)
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ from shockbase import checks
 from shockbase.errors import InputError, ShockError
 
 from . import registry
-from .build import KernelConfig, load_kernels
+from .build import KernelConfig, compile_entry_points, load_kernels
 from .state import (CORE_FLAG_BITS, COUNTER_OF, STATUS, StateView, allocate, cell_index,
                     counter_names, effect_arrays, flag_bits, layout, n_cells_total,
                     named_arrays, nbytes_per_particle, public_counters)
@@ -218,7 +218,13 @@ class Engine:
         self._apply_per_particle(effects or {}, n)
         self.collapsed = False
         self.time = 0.0
-        k.setup(self._state)
+        s = self._state
+        # every function Python calls, typed from this state, so that a first
+        # compilation happens here, announced and once across processes (build)
+        compile_entry_points(self.config, k, ((k.setup, (s,)), (k.run, (s, 0.0, 1)),
+                                              (k.positions_at, (s.p.F, s.clock, box,
+                                                                0.0, True))))
+        k.setup(s)
 
     def _apply_per_particle(self, effects, n):
         """Per-particle effect parameters (e.g. ambient.types): an (N,) array whose
