@@ -4,29 +4,36 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+TSTAMP := $(VENV)/.installed-test
 
 .PHONY: demo test test-install test-slow bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q -e .
 	touch $(STAMP)
+
+# the test extra (pytest, hypothesis, mpmath, dask, ase) only for the targets that test:
+# the demo's first venv installs about half as much
+$(TSTAMP): $(STAMP)
+	$(BIN)/python -m pip install -q -e '.[test]'
+	touch $(TSTAMP)
 
 demo: $(STAMP)
 	$(BIN)/shock demo
 
-test: $(STAMP)
+test: $(TSTAMP)
 	$(BIN)/python -m pytest -q
 
 # the wheel in a fresh venv and the demo from an empty folder (not in `make test`)
-test-install: $(STAMP)
+test-install: $(TSTAMP)
 	$(BIN)/python -m pytest -q -m install
 
-test-slow: $(STAMP)
+test-slow: $(TSTAMP)
 	$(BIN)/python -m pytest -q -m slow
 
-bench: $(STAMP)
+bench: $(TSTAMP)
 	$(BIN)/python benchmarks/theory_inversion.py
 	$(BIN)/python benchmarks/fitting_errors.py
 	$(BIN)/python benchmarks/engine.py

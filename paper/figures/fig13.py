@@ -17,8 +17,14 @@ import numpy as np
 from theory.sedov import blast_prefactor, blast_profile
 
 from ..figure import Figure, FigureData, Variant, fmt
+from ..scales import bundled_scene
 from ..style import COLORS, T_LABEL, axes_for, log_axes
 from . import _late
+
+# At the quick scale the 3D blast also records the momentum budget, which only books
+# (the trajectory is the same bit for bit), so that it runs on the kernel figure 12
+# compiles: one kernel configuration fewer to compile in `shock demo`.
+_QUICK_3D_OBSERVABLES = bundled_scene("elastic_blast").observables + ("momentum_budget",)
 
 
 def exact(d):
@@ -41,6 +47,7 @@ class ElasticBlastFigure(Figure):
         Variant("2D", paper={"box": 2000.0, "t_end": 3e4, "seeds": (1, 2, 3),
                              "n_samples": 37}, key="d=2"),
         Variant("3D", {"dim": 3, "box": 40.0, "t_end": 100.0, "n_samples": 17},
+                quick={"observables": _QUICK_3D_OBSERVABLES},
                 # a decade longer than L = 120 allows, the front below 0.4 L to 1e4
                 # t_c (sizes and costs: docs/asymptotics.md, "The elastic blast" and
                 # "Cost")
