@@ -13,7 +13,8 @@ A scene's kernels are compiled by building the initial state and engine of a sma
 of it (one seed, a box of at most :data:`SMALL_BOX`), which compiles every kernel entry
 point its runs call (and the initial-state functions) for the same configuration. The
 kernel folder keeps an index (``precompiled.json``: scene key -> kernel modules), so a
-job whose kernels are all compiled starts no process at all.
+job whose kernels are all compiled starts no process at all. A warm-up that meets a
+configuration another process is compiling moves on to the next scene instead of waiting.
 """
 from __future__ import annotations
 
@@ -52,20 +53,25 @@ def _small(scene: Scene) -> Scene:
                          snapshot_times=())
 
 
-def warm_scene(scene_dict: dict) -> list[str]:
+def warm_scene(scene_dict: dict) -> list[str] | None:
     """Compile (or load from the cache) every kernel the runs of a scene (given as
     :meth:`Scene.to_dict`) use, by building the initial state and engine of its first
     seed in a small copy of it (the scene itself if the copy is refused); returns the
-    names of the kernel modules it needed."""
+    names of the kernel modules it needed, or None when it stopped at one that another
+    process is compiling (that one will be ready for the runs, which wait for it;
+    waiting here would only hold up the next warm-up)."""
     from .initial import build_system
 
     scene = Scene.from_dict(scene_dict)
-    with build.recording() as names:
+    with build.recording() as names, build.ahead():
         try:
-            small = _small(scene)
-            build_system(small, small.seeds[0])
-        except ShockError:
-            build_system(scene, scene.seeds[0])
+            try:
+                small = _small(scene)
+                build_system(small, small.seeds[0])
+            except ShockError:
+                build_system(scene, scene.seeds[0])
+        except build.CompileBusy:
+            return None
     return sorted(set(names))
 
 
@@ -139,7 +145,8 @@ class Precompile:
             return
         exc = fut.exception()
         if exc is None:
-            _write_index(self.folder, key, fut.result())
+            if fut.result() is not None:
+                _write_index(self.folder, key, fut.result())
             return
         text = " ".join((str(exc) or type(exc).__name__).split())
         msg = (f"could not compile the kernels of scene {name} ahead "

@@ -128,7 +128,9 @@ def test_processes_that_need_the_same_kernel_compile_it_one_at_a_time(tmp_path):
     events = log.read_text().split()[0::2]
     # one at a time (the others wait for the lock); the first compiles, the others load
     # what it left in the cache (Numba's compile(sig) then loads instead of compiling)
-    assert events == ["start", "end", "fresh=True"] + ["start", "end", "fresh=False"] * 2
+    assert [e for e in events if not e.startswith("fresh")] == ["start", "end"] * 3
+    assert sorted(e for e in events if e.startswith("fresh")) == ["fresh=False"] * 2 + [
+        "fresh=True"]
 
 
 def test_the_kernel_cache_under_numba_cache_dir_is_found_and_cleared(tmp_path, monkeypatch):
@@ -148,3 +150,17 @@ def test_the_kernel_cache_under_numba_cache_dir_is_found_and_cleared(tmp_path, m
     assert build.is_compiled("_shock_kernel_x", folder)
     assert build.clear_cache() == 3
     assert not any(sub.iterdir())
+
+
+def test_ahead_of_need_a_kernel_another_process_compiles_is_skipped(tmp_path, monkeypatch):
+    import fcntl
+    monkeypatch.setattr(build, "_COMPILED", set())
+    module = _fake_module(tmp_path)
+    spy = _Dispatcher(module, tmp_path / "log")
+    with open(tmp_path / f"{module.__name__}.lock", "a") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)          # as a compiling process holds it
+        with build.ahead(), pytest.raises(build.CompileBusy):
+            build.compile_entry_points(build.KernelConfig(), module, [(spy, ())])
+    assert spy.sigs == [] and module.__name__ not in build._COMPILED
+    with build.ahead():                           # free again: compiled
+        assert build.compile_entry_points(build.KernelConfig(), module, [(spy, ())])

@@ -383,18 +383,41 @@ def _load(cfg: KernelConfig):
     return module
 
 
+class CompileBusy(Exception):
+    """Raised by :func:`compile_entry_points` inside :func:`ahead` when another process
+    is compiling the same kernel module."""
+
+
+_AHEAD: list = []
+
+
 @contextmanager
-def _compile_lock(path: Path):
+def ahead():
+    """Compilation ahead of need (sim.precompile): in the block, a kernel that another
+    process is compiling raises :class:`CompileBusy` instead of waiting for it."""
+    _AHEAD.append(True)
+    try:
+        yield
+    finally:
+        _AHEAD.pop()
+
+
+@contextmanager
+def _compile_lock(path: Path, wait: bool = True):
     """An exclusive lock on `path` (flock) for as long as the block runs: the
     processes that need the same kernel compile it one at a time, so the second finds
-    the first's cache instead of compiling it again and writing the same cache files."""
+    the first's cache instead of compiling it again and writing the same cache files.
+    wait=False: CompileBusy if another process holds it."""
     try:
         import fcntl
     except ImportError:                  # pragma: no cover - no flock (Windows)
         yield
         return
     with open(path, "a") as fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        except BlockingIOError:
+            raise CompileBusy(path.stem) from None
         try:
             yield
         finally:
@@ -405,16 +428,16 @@ def compile_entry_points(cfg: KernelConfig, module, calls) -> bool:
     """Compile the kernel `module`'s entry points, or load them from Numba's cache, for
     the argument values of `calls` ((dispatcher, args) pairs), before any of them runs.
     Processes that need the same module wait for each other (one compiles, the rest
-    load its cache). A module compiled for the first time is announced on the logger
-    ``granular_shock.kernels`` in one line before (which configuration, about how
-    long) and one after (how long it took); the CLI prints them on stderr. Returns
-    whether this call compiled it."""
+    load its cache; inside :func:`ahead`, CompileBusy instead of waiting). A module
+    compiled for the first time is announced on the logger ``granular_shock.kernels``
+    in one line before (which configuration, about how long) and one after (how long
+    it took); the CLI prints them on stderr. Returns whether this call compiled it."""
     if module.__name__ in _COMPILED:
         return False
     from numba import typeof
 
     folder = Path(module.__file__).parent
-    with _compile_lock(folder / f"{module.__name__}.lock"):
+    with _compile_lock(folder / f"{module.__name__}.lock", wait=not _AHEAD):
         fresh = not is_compiled(module.__name__, folder)
         t0 = time.perf_counter()
         if fresh:
