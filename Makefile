@@ -14,8 +14,9 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e .
 	touch $(STAMP)
 
-# the test extra (pytest, hypothesis, mpmath, dask, ase) only for the targets that test:
-# the demo's first venv installs about half as much
+# the test extra (pytest, hypothesis, mpmath, dask, ase) only for the targets that test
+# (and bench: mpmath): the demo's venv has 24 distributions instead of 50, 640 MB of 732
+# (2026-12-21, pip 26.3 on Python 3.11)
 $(TSTAMP): $(STAMP)
 	$(BIN)/python -m pip install -q -e '.[test]'
 	touch $(TSTAMP)

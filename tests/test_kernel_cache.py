@@ -164,3 +164,24 @@ def test_ahead_of_need_a_kernel_another_process_compiles_is_skipped(tmp_path, mo
     assert spy.sigs == [] and module.__name__ not in build._COMPILED
     with build.ahead():                           # free again: compiled
         assert build.compile_entry_points(build.KernelConfig(), module, [(spy, ())])
+
+
+def test_every_kernel_function_python_calls_is_compiled_before_the_first_step():
+    """Engine compiles its entry points with the types of its state, under the lock,
+    before the first step: a run, positions, velocities and counters then
+    add no compiled signature to any function of the module (an entry point missing
+    from Engine's list, or listed with other argument types, would)."""
+    import numpy as np
+    import sim
+    from sim.core.engine import Engine
+    rng = np.random.default_rng(5)
+    pos = sim.random_packing(60, 20.0, 2, rng)
+    eng = Engine(pos, rng.normal(size=pos.shape), 20.0, restitution=0.5, delta=1e-3)
+    k = eng._k
+    funcs = {n: f for n, f in vars(k).items() if hasattr(f, "overloads")}
+    before = {n: set(f.overloads) for n, f in funcs.items()}
+    assert before["run"] and before["setup"] and before["positions_at"]
+    eng.run_until(2.0)
+    eng.positions(), eng.positions(1.0, wrap=False), eng.velocities, eng.counter("events")
+    grew = [n for n, f in funcs.items() if set(f.overloads) != before[n]]
+    assert grew == []
