@@ -83,22 +83,53 @@ def particles(spec, pos, box, rng_seed):
     return p[order], {"sizes": {"diameters": d[order]}}, box
 
 
+def experiment(spec):
+    """Controlled experiments on the memory system (benchmarks/engine.py, case memory):
+    spec["hugepages"] = False stops numpy from asking for transparent huge pages for
+    its large arrays (it does, with madvise, from 4 MiB up); spec["storage"] = "random"
+    stores the particles in a random order instead of the engine's cell order (the
+    trajectory is the same up to ties: only the memory addresses change)."""
+    if spec.get("hugepages") is False:
+        from numpy._core import multiarray
+        multiarray._set_madvise_hugepage(False)
+    if spec.get("storage") == "random":
+        import sim.core.engine as core_engine
+        rng = np.random.default_rng(777)
+        core_engine.cell_index = lambda cellc, nc: rng.permutation(len(cellc))
+
+
+def huge_kib() -> int:
+    """Anonymous memory of this process in transparent huge pages (KiB), -1 if unknown."""
+    try:
+        for line in open("/proc/self/smaps_rollup"):
+            if line.startswith("AnonHugePages:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return -1
+
+
 def run_gas(spec):
+    experiment(spec)
     pos, vel, box = gas(spec["n"], spec.get("seed", 0), spec.get("dim", 2))
     kw = {"diagnostics": True} if spec.get("diagnostics") else {}
     if spec.get("particles", "plain") != "plain":
         pos, kw["effects"], box = particles(spec, pos, box, spec.get("seed", 0))
     e = Engine(pos, vel, box, **kw)
-    rate = 0.644 * spec["n"]                      # collisions per unit time at phi = 0.2
-    e.run_until(2.0)
+    # collisions per unit time: spec["rate"] per particle (0.455 for unit rms speed at
+    # phi = 0.2 in 2D, 1.37 in 3D; 0.644, the historical default, gives 2D windows of
+    # 0.71 times spec["collisions"])
+    rate = spec.get("rate", 0.644) * spec["n"]
+    warm = spec.get("warm", 2.0)                  # time units of warm-up
+    e.run_until(warm)
     c0 = counters(e)
     p0 = e.counter("pair_checks") if spec.get("diagnostics") else 0
     t0, w0 = time.process_time(), time.perf_counter()
-    e.run_until(2.0 + spec["collisions"] / rate)
+    e.run_until(warm + spec["collisions"] / rate)
     cpu, wall = time.process_time() - t0, time.perf_counter() - w0
     c1 = counters(e)
     out = {k: c1[k] - c0[k] for k in COUNTERS}
-    out.update(wall_s=wall, cpu_s=cpu, n=spec["n"],
+    out.update(wall_s=wall, cpu_s=cpu, n=spec["n"], huge_kib=huge_kib(),
                bytes_per_particle=getattr(e, "state_bytes_per_particle", None))
     if spec.get("diagnostics"):
         out["pair_checks"] = e.counter("pair_checks") - p0

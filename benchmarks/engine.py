@@ -2,7 +2,7 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,sizes,particles,paper,order,ambient,big,hopping,counts]
+                                [--cases gas,scaling,sizes,particles,paper,order,ambient,big,hopping,counts]
                                 [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
@@ -15,6 +15,9 @@ core, alternating between the engines, so load and cache state hit them alike:
   `mdhdd` of l09rin/EDMD, Cylinder2D/harddisks.c, built outside this repository), with
   events, stale predictions and cell crossings per collision and the state's bytes per
   particle; the cost per collision at N = 1e5 over N = 1e4;
+* scaling: the gas at N = 1e4, 1e5, 1e6, 4e6 (2D) and 1e4, 1e6 (3D), short windows
+  (minutes in all): M collisions/s of this tree, the baseline and the C code (2D), and
+  each one's cost per collision over its own at N = 1e4;
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
 * particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
@@ -85,18 +88,19 @@ def together(*jobs: tuple[dict, str]) -> list[dict]:
     return [finish(p) for p in [start(spec, cpu=cpu) for spec, cpu in jobs]]
 
 
-def c2d(binary: str, n: int, collisions: float) -> dict:
+def c2d(binary: str, n: int, collisions: float, warm: float = 2.0) -> dict:
     """The 2D C code (mdhdd) on an elastic gas of n disks at area fraction 0.2: it reads
     `input.dat` (N_particles, area_fraction, initial_configuration random, time, seed,
     write_interval, snapshots) from its working folder and prints one line
     `Simtime: t, Collisions: c, ...` per write interval; the rate is timed between the
-    first line at t >= 2 and the line where `collisions` more have happened."""
+    first line at t >= `warm` and the line where `collisions` more have happened."""
     rate = 0.644 * n
-    t_end = 2.0 + 1.3 * collisions / rate + 2.0
+    interval = 0.5 if n < 2_000_000 else 0.25
+    t_end = warm + 1.3 * collisions / rate + 4 * interval
     with tempfile.TemporaryDirectory() as d:
         Path(d, "input.dat").write_text(
             f"N_particles {n}\narea_fraction 0.2\ninitial_configuration random\n"
-            f"time {t_end:.3f}\nwrite_interval 0.5\nsnapshots 1e9\nseed 1\n")
+            f"time {t_end:.3f}\nwrite_interval {interval}\nsnapshots 1e9\nseed 1\n")
         p = subprocess.Popen(["taskset", "-c", CPU, "stdbuf", "-oL", binary, "input.dat"],
                              cwd=d, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                              text=True)
@@ -108,6 +112,7 @@ def c2d(binary: str, n: int, collisions: float) -> dict:
                 if not line.startswith("Simtime:"):
                     continue
                 now = time.perf_counter()
+                cpu = _cpu_seconds(p.pid)
                 f = line.replace(",", " ").split()
                 t = float(f[1])
                 c = int(f[3])
@@ -115,18 +120,26 @@ def c2d(binary: str, n: int, collisions: float) -> dict:
                     wraps += 1
                 last = c
                 c += wraps << 32
-                if start is None and t >= 2.0:
-                    start = (now, c)
+                if start is None and t >= warm:
+                    start = (now, c, cpu)
                 elif start is not None and c - start[1] >= collisions:
-                    return {"collisions": c - start[1], "wall_s": now - start[0]}
+                    return {"collisions": c - start[1], "wall_s": now - start[0],
+                            "cpu_s": cpu - start[2]}
         finally:
             p.kill()
             p.wait()
     raise RuntimeError(f"{binary} ended before {collisions:g} collisions")
 
 
-def rate(r) -> float:
-    return r["collisions"] / r["wall_s"] / 1e6
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process `pid` so far (s), from /proc (clock ticks)."""
+    f = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(f[11]) + int(f[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def rate(r, clock="wall_s") -> float:
+    """M collisions per second of wall time (or of CPU time: clock="cpu_s")."""
+    return r["collisions"] / r[clock] / 1e6
 
 
 def best(runs) -> dict:
@@ -182,6 +195,56 @@ def case_gas(args, out):
         text += "."
     out["gas"] = {str(k): v for k, v in res.items()}
     return text
+
+
+def case_scaling(args, out):
+    """The cost of a collision against N: the elastic gas at area (volume) fraction 0.2,
+    N = 1e4, 1e5, 1e6 and 4e6 disks and 1e4, 1e6 spheres, this tree beside the baseline
+    and (2D) the C code, alternating, best of --repeats; one time unit of warm-up (about
+    1.3 collisions per particle), then a window of about 1e6 collisions (--quick: 4e5).
+    The cost per collision over the same engine's at N = 1e4 (same dimension) is what
+    issue 28 asks to keep flat. Rates are per second of the process's CPU time (on a
+    shared machine a pinned process waits for its core; wall-time rates are in the
+    JSON), best of --repeats by that clock."""
+    cases = [(2, 10_000), (2, 100_000), (2, 1_000_000), (2, 4_000_000), (3, 10_000),
+             (3, 1_000_000)]
+    coll = 4e5 if args.quick else 1e6
+    warm = 1.0
+    engines = [("this", None)] + ([("base", args.baseline)] if args.baseline else [])
+    res, rows = {}, []
+    for dim, n in cases:
+        runs = {k: [] for k, _ in engines}
+        if args.c2d and dim == 2:
+            runs["c"] = []
+        for _ in range(args.repeats):
+            for k, src in engines:
+                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": warm,
+                                       "rate": 0.455 if dim == 2 else 1.37,
+                                       "collisions": coll}, src))
+            if "c" in runs:
+                runs["c"].append(c2d(args.c2d, n, coll, warm))
+        b = {k: min(v, key=lambda r: r["cpu_s"] / r["collisions"]) for k, v in runs.items()}
+        res[(dim, n)] = b
+    cr = lambda r: rate(r, "cpu_s")  # noqa: E731
+    for (dim, n), b in res.items():
+        ref = res[(dim, 10_000)]
+        t = b["this"]
+        row = [f"{dim}D {n:.0e}"]
+        for k in ("this", "base", "c"):
+            if k in b:
+                row += [fmt(cr(b[k])), f"{cr(ref[k]) / cr(b[k]):.2f}"]
+            else:
+                row += ["—", "—"]
+        row += [fmt(cr(t) / cr(b["c"])) if "c" in b else "—",
+                fmt(cr(t) / cr(b["base"])) if "base" in b else "—",
+                f"{t['events'] / t['collisions']:.3f}",
+                f"{t['crossings'] / t['collisions']:.3f}",
+                f"{n * t['bytes_per_particle'] / 2 ** 20:.3g}"]
+        rows.append(row)
+    out["scaling"] = {f"{d}D {n}": v for (d, n), v in res.items()}
+    return table(["N", "this tree (M coll/CPU s)", "cost / 1e4", "baseline", "cost / 1e4",
+                  "C code", "cost / 1e4", "this / C", "this / baseline", "events/coll",
+                  "crossings/coll", "state (MiB)"], rows)
 
 
 def l3_bytes() -> int | None:
@@ -432,7 +495,7 @@ def case_particles(args, out):
                   "events/coll", "bytes/particle"], rows)
 
 
-CASES = {"gas": case_gas, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
+CASES = {"gas": case_gas, "scaling": case_scaling, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
          "order": case_order, "ambient": case_ambient, "big": case_big,
          "hopping": case_hopping}
 
