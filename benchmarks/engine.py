@@ -2,7 +2,7 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,scaling,sizes,particles,paper,order,ambient,big,hopping,counts]
+                                [--cases gas,scaling,memory,sizes,particles,paper,order,ambient,big,hopping,counts]
                                 [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
@@ -18,6 +18,8 @@ core, alternating between the engines, so load and cache state hit them alike:
 * scaling: the gas at N = 1e4, 1e5, 1e6, 4e6 (2D) and 1e4, 1e6 (3D), short windows
   (minutes in all): M collisions/s of this tree, the baseline and the C code (2D), and
   each one's cost per collision over its own at N = 1e4;
+* memory: the gas at N = 1e5, 1e6 (and 1e4) as it is, without transparent huge pages
+  and in a random storage order: what the TLB and the cell order are worth;
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
 * particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
@@ -245,6 +247,37 @@ def case_scaling(args, out):
     return table(["N", "this tree (M coll/CPU s)", "cost / 1e4", "baseline", "cost / 1e4",
                   "C code", "cost / 1e4", "this / C", "this / baseline", "events/coll",
                   "crossings/coll", "state (MiB)"], rows)
+
+
+def case_memory(args, out):
+    """Where the time of a collision goes at large N, by controlled experiments (this
+    machine gives no hardware counters to `perf stat`): the elastic gas of case scaling,
+    alternating between the engine as it is, without transparent huge pages (numpy asks
+    for them for its arrays from 4 MiB up; "no THP" stops it) and with the particles
+    stored in a random order instead of the cell order (the same trajectory at other
+    addresses). Cost per collision over the engine as it is, by CPU time, best of
+    --repeats; huge pages in use (MiB) as /proc/self/smaps_rollup reports them."""
+    ns = [100_000, 1_000_000] if args.quick else [10_000, 100_000, 1_000_000]
+    coll = 4e5 if args.quick else 1e6
+    variants = (("as it is", {}), ("no THP", {"hugepages": False}),
+                ("random storage order", {"storage": "random"}))
+    rows, res = [], {}
+    for n in ns:
+        runs = {k: [] for k, _ in variants}
+        for _ in range(args.repeats):
+            for k, extra in variants:
+                runs[k].append(worker({"case": "gas", "n": n, "warm": 1.0, "rate": 0.455,
+                                       "collisions": coll, **extra}))
+        b = {k: min(v, key=lambda r: r["cpu_s"] / r["collisions"]) for k, v in runs.items()}
+        res[n] = b
+        ref = rate(b["as it is"], "cpu_s")
+        for k, _ in variants:
+            r = b[k]
+            rows.append([f"{n:.0e}", k, fmt(rate(r, "cpu_s")), f"{ref / rate(r, 'cpu_s'):.2f}",
+                         f"{r['collisions']}", f"{r['huge_kib'] / 1024:.0f}"])
+    out["memory"] = {str(k): v for k, v in res.items()}
+    return table(["N", "variant", "M coll/CPU s", "cost / as it is", "collisions",
+                  "huge pages (MiB)"], rows)
 
 
 def l3_bytes() -> int | None:
@@ -495,7 +528,7 @@ def case_particles(args, out):
                   "events/coll", "bytes/particle"], rows)
 
 
-CASES = {"gas": case_gas, "scaling": case_scaling, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
+CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
          "order": case_order, "ambient": case_ambient, "big": case_big,
          "hopping": case_hopping}
 
