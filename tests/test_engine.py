@@ -133,6 +133,37 @@ def test_split_runs_are_bit_identical():
         np.testing.assert_array_equal(sa[name], sb[name], err_msg=name)
 
 
+def test_huge_page_allocation_keeps_rows_aligned_and_the_trajectory(monkeypatch):
+    """Big state arrays start on a huge-page boundary and are offered for transparent
+    huge pages, every one on a cache line, filled as asked; a run whose arrays all went
+    that way (the threshold lowered to one 4 KiB page) is bit for bit the run on plain
+    ones."""
+    from pathlib import Path
+
+    from sim.core import state
+    big = state._aligned((70_000, 8), np.float64, 0.0)
+    assert big.shape == (70_000, 8) and big.flags.c_contiguous and not big.any()
+    assert big.ctypes.data % state.HUGE_PAGE == 0
+    small = state._aligned((5, 12), np.int32, -1)
+    assert small.ctypes.data % 64 == 0 and np.all(small == -1)
+    thp = Path("/sys/kernel/mm/transparent_hugepage/enabled")
+    if thp.exists() and "[never]" not in thp.read_text():
+        assert state._advise_huge_pages(big.ctypes.data, state.HUGE_PAGE)
+    pos, vel = gas(150, 30.0, 2, seed=5)
+    ref = Engine(pos, vel, 30.0, restitution=0.3, delta=0.05)
+    ref.run_until(200.0)
+    monkeypatch.setattr(state, "HUGE_PAGE", 4096)
+    eng = Engine(pos, vel, 30.0, restitution=0.3, delta=0.05)
+    arrays = state.named_arrays(eng._state)
+    for name in ("p.F", "p.I", "c.head"):
+        assert arrays[name].nbytes >= 4096 and arrays[name].ctypes.data % 4096 == 0, name
+    eng.run_until(200.0)
+    sa, sb = ref.state_dict(), eng.state_dict()
+    assert ref.collisions > 1000
+    for name in sa:
+        np.testing.assert_array_equal(sa[name], sb[name], err_msg=name)
+
+
 def test_rebased_clock_agrees_and_keeps_precision():
     # elastic rods are not chaotic (velocities are exchanged), so a re-based and a
     # plain clock must agree to round-off over thousands of collisions

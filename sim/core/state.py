@@ -169,14 +169,53 @@ def cell_index(cellc: np.ndarray, nc: int) -> np.ndarray:
     return tiles * tile ** dim + inner
 
 
+HUGE_PAGE = 2 ** 21          # bytes of a transparent huge page (x86-64, arm64 with 4K pages)
+_MADV_HUGEPAGE = 14          # Linux's madvise advice
+
+
 def _aligned(shape, dtype, fill=0):
-    """A C-contiguous array whose data start on a 64-byte boundary (a cache line)."""
+    """A C-contiguous array filled with `fill` whose data start on a 64-byte boundary (a
+    cache line); one of at least HUGE_PAGE bytes starts on a huge-page boundary and is
+    offered to the kernel for transparent huge pages before its first touch
+    (:func:`_advise_huge_pages`): events touch rows anywhere in the state, and with
+    4 KiB pages most of those touches also miss the TLB (docs/engine-benchmarks.md,
+    issue 28). A hint: where the system has no huge pages the array is the same."""
     dtype = np.dtype(dtype)
     n = int(np.prod(shape))
-    extra = 64 // dtype.itemsize
-    buf = np.full(n + extra, fill, dtype=dtype)
-    off = (-buf.ctypes.data % 64) // dtype.itemsize
-    return buf[off: off + n].reshape(shape)
+    nbytes = n * dtype.itemsize
+    align = HUGE_PAGE if nbytes >= HUGE_PAGE else 64
+    span = -(-nbytes // align) * align          # whole pages, so the last one can be huge
+    raw = np.empty(span + align, dtype=np.uint8)
+    off = -raw.ctypes.data % align
+    if align == HUGE_PAGE:
+        _advise_huge_pages(raw.ctypes.data + off, span)
+    out = raw[off: off + nbytes].view(dtype).reshape(shape)
+    out[...] = fill
+    return out
+
+
+def _advise_huge_pages(address: int, length: int) -> bool:
+    """madvise(MADV_HUGEPAGE) on [address, address + length) (Linux); True if the kernel
+    took the advice. Elsewhere, or when transparent huge pages are off, nothing."""
+    global _LIBC
+    if _LIBC is None:
+        import ctypes
+        import sys
+        if not sys.platform.startswith("linux"):
+            _LIBC = False
+        else:
+            try:
+                _LIBC = ctypes.CDLL(None, use_errno=True)
+                _LIBC.madvise.argtypes = (ctypes.c_void_p, ctypes.c_size_t, ctypes.c_int)
+                _LIBC.madvise.restype = ctypes.c_int
+            except (OSError, AttributeError):
+                _LIBC = False
+    if not _LIBC:
+        return False
+    return _LIBC.madvise(address, length, _MADV_HUGEPAGE) == 0
+
+
+_LIBC = None
 
 
 def effect_arrays(ctxs: dict) -> list:
@@ -204,14 +243,16 @@ def allocate(pos, vel, n_cells, tables, prm, iprm, n_buckets, removes=False,
     F = _aligned((n, lay["F_WIDTH"]), np.float64)
     F[:, :dim] = pos
     F[:, dim:2 * dim] = vel
-    p = Particles(F=F, E=np.zeros((n if lay["E_WIDTH"] else 0, max(lay["E_WIDTH"], 1))),
+    # every array an event may touch anywhere is on huge pages when it is big enough
+    p = Particles(F=F, E=_aligned((n if lay["E_WIDTH"] else 0, max(lay["E_WIDTH"], 1)),
+                                  np.float64),
                   I=_aligned((n, lay["I_WIDTH"]), np.int32))
-    c = Cells(head=np.full(n_cells, -1, dtype=np.int32))
+    c = Cells(head=_aligned((n_cells,), np.int32, -1))
     g = Geometry(*tables)
-    q = Queue(heap=np.zeros(n, np.int32), key=np.zeros(n),
-              bhead=np.full(n_buckets + 1, -1, np.int32), cal=np.ones(2))
+    q = Queue(heap=_aligned((n,), np.int32), key=_aligned((n,), np.float64),
+              bhead=_aligned((n_buckets + 1,), np.int32, -1), cal=np.ones(2))
     nr = n if removes else 0
-    lists = Lists(moving=np.zeros(n, np.int32), removed=np.zeros(nr, np.int32),
+    lists = Lists(moving=_aligned((n,), np.int32), removed=np.zeros(nr, np.int32),
                   removed_time=np.zeros(nr))
     return State(p=p, c=c, g=g, q=q, l=lists, prm=prm, iprm=iprm,
                  clock=np.zeros(2), cnt=np.zeros(len(counter_names()), dtype=np.int64),
