@@ -133,6 +133,9 @@ def run_gas(spec):
                bytes_per_particle=getattr(e, "state_bytes_per_particle", None))
     if spec.get("diagnostics"):
         out["pair_checks"] = e.counter("pair_checks") - p0
+    if spec.get("checksum"):
+        x = e.positions()
+        out["checksum"] = float(np.sum(x * np.arange(1, len(x) + 1)[:, None]))
     return out
 
 

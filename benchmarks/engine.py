@@ -20,6 +20,7 @@ core, alternating between the engines, so load and cache state hit them alike:
   each one's cost per collision over its own at N = 1e4;
 * memory: the gas at N = 1e5, 1e6 (and 1e4) as it is, without transparent huge pages
   and in a random storage order: what the TLB and the cell order are worth;
+* variants: source trees side by side (--variant NAME=SRC) on the gas at --sizes;
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
 * particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
@@ -280,6 +281,39 @@ def case_memory(args, out):
                   "huge pages (MiB)"], rows)
 
 
+def case_variants(args, out):
+    """Source trees side by side (--variant NAME=SRC, repeatable; this tree first): the
+    gas of case scaling at the sizes of --sizes, alternating, best of --repeats by CPU
+    time; each one's cost per collision over this tree's, and the collisions and
+    positions' checksum (the same in every tree when a change keeps trajectories)."""
+    trees = [("this tree", None)] + [tuple(v.split("=", 1)) for v in args.variant]
+    coll = 4e5 if args.quick else 1e6
+    rows, res = [], {}
+    for size in args.sizes.split(","):
+        dim, n = int(size.split(":")[0]), int(float(size.split(":")[1]))
+        runs = {k: [] for k, _ in trees}
+        for _ in range(args.repeats):
+            for k, src in trees:
+                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": 1.0,
+                                       "rate": 0.455 if dim == 2 else 1.37,
+                                       "collisions": coll, "checksum": True},
+                                      Path(src) if src else None))
+        b = {k: min(v, key=lambda r: r["cpu_s"] / r["collisions"]) for k, v in runs.items()}
+        res[size] = runs
+        ref = rate(b["this tree"], "cpu_s")
+        for k, _ in trees:
+            r = b[k]
+            same = all(x["collisions"] == r["collisions"] and x.get("checksum") == r.get("checksum")
+                       for x in runs[k] + runs["this tree"])
+            rows.append([f"{dim}D {n:.0e}", k, fmt(rate(r, "cpu_s")),
+                         f"{ref / rate(r, 'cpu_s'):.3f}",
+                         ", ".join(f"{rate(x, 'cpu_s'):.3g}" for x in runs[k]),
+                         f"{r['collisions']}", "yes" if same else "NO"])
+    out["variants"] = res
+    return table(["N", "tree", "M coll/CPU s (best)", "cost / this tree", "every run",
+                  "collisions", "same trajectory as this tree"], rows)
+
+
 def l3_bytes() -> int | None:
     """The last-level cache of core CPU (bytes), from sysfs; None where unknown."""
     best_level, size = -1, None
@@ -528,7 +562,8 @@ def case_particles(args, out):
                   "events/coll", "bytes/particle"], rows)
 
 
-CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
+CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory,
+         "variants": case_variants, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
          "order": case_order, "ambient": case_ambient, "big": case_big,
          "hopping": case_hopping}
 
@@ -565,6 +600,10 @@ def main(argv=None) -> int:
     ap.add_argument("--pair", default=None, metavar="CPU2",
                     help="order and big: run the two sides at the same time, the second "
                          "on this core, so both share the machine alike")
+    ap.add_argument("--variant", action="append", default=[], metavar="NAME=SRC",
+                    help="variants: another source tree to run beside this one")
+    ap.add_argument("--sizes", default="2:1e4,2:1e6",
+                    help="variants: DIM:N,... (default 2:1e4,2:1e6)")
     ap.add_argument("--out", default=None, help="also write the report (markdown) here")
     args = ap.parse_args(argv)
     CPU = args.cpu

@@ -1367,6 +1367,30 @@ def prefetch_next(S):
         if r < S.cnt[C_HEAP_SIZE]:
             prefetch_row(F, S.q.heap[r])
             prefetch_row(I, S.q.heap[r])
+            if E_WIDTH > 0:
+                prefetch_row(S.p.E, S.q.heap[r])
+
+
+@njit(**HOT)
+def prefetch_bucket(S, pf, pf_cur):
+    """Walk the next calendar bucket's list one particle per event ahead of its drain,
+    fetching each one's rows (the drain itself is a chain of dependent loads, one miss
+    after the other at large N: issue 28). `pf` is the particle fetched last, `pf_cur`
+    the current bucket when the walk started; returns both for the next event. A hint
+    only: a particle that left the list meanwhile just ends the walk early."""
+    cur = S.cnt[C_CAL_CUR]
+    if cur != pf_cur:
+        nb = S.q.bhead.shape[0] - 1
+        pf = np.int64(S.q.bhead[(cur + 1) & (nb - 1)])
+        pf_cur = cur
+    elif pf >= 0:
+        pf = np.int64(S.p.I[pf, I_BNEXT])
+    if pf >= 0:
+        prefetch_row(S.p.F, pf)
+        prefetch_row(S.p.I, pf)
+        if E_WIDTH > 0:
+            prefetch_row(S.p.E, pf)
+    return pf, pf_cur
 
 
 @njit(**HOT)
@@ -1434,6 +1458,7 @@ def run(S, t_stop, max_events):
     stop_local = t_stop - S.clock[CLOCK_OFFSET]
     done = 0
     status = ST_RUNNING
+    pf, pf_cur = np.int64(-1), np.int64(-1)     # prefetch_bucket's walk
     while True:
         i = queue_top(S)
         if i < 0:
@@ -1456,6 +1481,7 @@ def run(S, t_stop, max_events):
             stop_local = t_stop - S.clock[CLOCK_OFFSET]
             t = S.q.key[0]
         prefetch_next(S)
+        pf, pf_cur = prefetch_bucket(S, pf, pf_cur)
         advance(F, i, t)
         j = -1                      # the second particle to update, if any
         full = True                 # i needs a full prediction
