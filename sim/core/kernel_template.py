@@ -1369,6 +1369,22 @@ def prefetch_next(S):
             prefetch_row(I, S.q.heap[r])
             if E_WIDTH > 0:
                 prefetch_row(S.p.E, S.q.heap[r])
+    # the next event is the earliest of those children; if it is a collision, its
+    # partner's rows are the next miss (the child's own rows are in cache since the
+    # calendar moved it into the heap)
+    n = S.cnt[C_HEAP_SIZE]
+    if n > 1:
+        m = 1
+        for r in range(2, 5):
+            if r < n and S.q.key[r] < S.q.key[m]:
+                m = r
+        h = S.q.heap[m]
+        j = I[h, I_PARTNER]
+        if j >= 0 and coll_time(S.p, h) <= cross_time(S.p, h):
+            prefetch_row(F, j)
+            prefetch_row(I, j)
+            if E_WIDTH > 0:
+                prefetch_row(S.p.E, j)
 
 
 @njit(**HOT)
