@@ -2,7 +2,9 @@
 with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
-                                [--cases gas,scaling,memory,sizes,particles,paper,order,ambient,big,hopping,counts]
+                                [--cases gas,scaling,memory,variants,sizes,particles,paper,
+                                         order,ambient,big,hopping,counts]
+                                [--variant NAME=SRC ...] [--sizes DIM:N,...]
                                 [--pair CPU2] [--out FILE]
 
 Every measurement runs in its own process (benchmarks/_engine_worker.py) pinned to one
@@ -563,9 +565,9 @@ def case_particles(args, out):
 
 
 CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory,
-         "variants": case_variants, "sizes": case_sizes, "particles": case_particles, "counts": case_counts, "paper": case_paper,
-         "order": case_order, "ambient": case_ambient, "big": case_big,
-         "hopping": case_hopping}
+         "variants": case_variants, "sizes": case_sizes, "particles": case_particles,
+         "counts": case_counts, "paper": case_paper, "order": case_order,
+         "ambient": case_ambient, "big": case_big, "hopping": case_hopping}
 
 
 def machine() -> str:
