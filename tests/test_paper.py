@@ -631,13 +631,26 @@ def test_every_figure_draws_without_overlapping_tick_labels(tmp_path):
     that already make them (figures 1-3, 5, 7 and 9-13), figures 9-13 also from the
     bundled paper-scale ensembles (--reuse: nothing runs)."""
     res = run_figures([4, 6, 8], scale="tiny", out=tmp_path / "tiny", quiet=True)
-    late = run_figures(list(range(9, 14)), scale="paper", out=tmp_path / "paper",
+    late = run_figures(list(range(9, 15)), scale="paper", out=tmp_path / "paper",
                        quiet=True, reuse=True)
     assert all(o.ok for o in (*res.values(), *late.values()))
     assert not any(o.data.cost.get("run") for o in late.values())
     for n in (4, 6, 8):
         assert_no_overlapping_tick_labels(tmp_path / "tiny", [n])
-    assert_no_overlapping_tick_labels(tmp_path / "paper", range(9, 14))
+    assert_no_overlapping_tick_labels(tmp_path / "paper", range(9, 15))
+    # figure 14 from its bundled runs: drag is the shell theory with no free constant,
+    # friction has its exponents (docs/effects.md, "The blast on a substrate")
+    data = late[14].data
+    for c in data.info["curves"]:
+        if c["law"] == "drag":
+            assert c["R_final"] / c["R_theory"] == pytest.approx(1.0, abs=0.05), c["key"]
+            assert c["t_arrest"] / c["t_theory"] == pytest.approx(1.0, abs=0.08), c["key"]
+        elif c["law"] == "friction" and "_" not in c["key"].split("mu_g=")[1]:
+            assert 0.78 < c["R_final"] / c["R_theory"] < 0.9, c["key"]
+    rows = {k.split(":")[0]: v for k, v in data.numbers.items() if "exponents" in k}
+    for law, (want_r, want_t) in (("drag", (-1 / 3, -1.0)), ("friction", (-0.2, -0.6))):
+        r, t = (float(x.split()[0]) for x in rows[law].replace("R: ", "").split("t: "))
+        assert r == pytest.approx(want_r, abs=0.02) and t == pytest.approx(want_t, abs=0.03)
 
 
 def assert_no_overlapping_tick_labels(out, figures):
