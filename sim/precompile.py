@@ -40,10 +40,13 @@ def kernel_key(scene: Scene) -> str:
     """What of `scene` decides which kernels its runs use (dimension, boundary, impulse,
     effects with their parameters, observables): scenes with equal keys use the same
     configurations. (Coarser than the configuration only costs a redundant warm-up,
-    which finds the cache or the lock.)"""
+    which finds the cache or the lock.) The kernels' source is part of the key: after
+    the template or the registry changes (a new version), the modules the index named
+    are not the ones the runs load, though still compiled."""
     d = scene.to_dict()
     keep = {k: d.get(k) for k in ("dim", "boundary", "impulse", "effects", "observables")}
     keep["sticky"] = scene.sticky
+    keep["kernel_source"] = build.source_digest()
     text = json.dumps(keep, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

@@ -54,3 +54,13 @@ def test_a_warm_up_that_fails_is_one_line_and_the_job_goes_on(monkeypatch, caplo
         assert "\n" not in m and "RuntimeError: lowering failed in kernel at line 3" in m
     assert any("scene warm ahead" in m for m in msgs)
     assert not (tmp_path / "k" / "precompiled.json").exists()
+
+
+def test_an_index_entry_of_another_kernel_source_does_not_count(monkeypatch):
+    """After the template or the registry changes, the modules an older index names are
+    still compiled but are not the ones the runs load: the scene's key changes with the
+    kernels' source, so the warm-up is not skipped."""
+    now = kernel_key(SCENE)
+    monkeypatch.setattr(build, "source_digest", lambda: "0123456789ab")
+    assert kernel_key(SCENE) != now
+    assert kernel_key(SCENE.replace(name="other", seeds=(7,))) == kernel_key(SCENE)

@@ -11,6 +11,7 @@ in every new process: docs/engine-benchmarks.md, "Design choices".)
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import logging
@@ -360,6 +361,14 @@ def recording():
         yield names
     finally:
         _RECORDERS.remove(names)
+
+
+@functools.lru_cache(maxsize=1)
+def source_digest() -> str:
+    """A digest of what every generated kernel module depends on besides its own
+    configuration: the template and the registry's constants (the default
+    configuration's source holds both). A kernel module's name changes with it."""
+    return hashlib.sha256(source(KernelConfig()).encode()).hexdigest()[:12]
 
 
 def _load(cfg: KernelConfig):
