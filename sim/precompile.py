@@ -98,11 +98,28 @@ def _write_index(folder, key: str, names: list) -> None:
 
 
 def _init_worker(announce: bool) -> None:
-    # Ctrl-C is the parent's to handle (it stops this pool); an idle worker that took
-    # it would print a traceback
+    # A warm-up process is the parent's to stop: Ctrl-C is ignored (the parent stops
+    # the pool) and the other signals get their default action back, because the
+    # handler forked from the command (shockbase.signals) would raise in an idle
+    # worker and print a traceback when the pool terminates it at the job's end.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_DFL)
     if announce:
         build.announce_on_stderr()
+
+
+def _stop_pool(pool) -> None:
+    """Stop `pool` at once: no new warm-up starts, the ones under way are terminated
+    (the caches they wrote are kept), and every worker has exited on return."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:             # a warm-up still under way is no longer needed
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join()
 
 
 class Precompile:
@@ -168,13 +185,7 @@ class Precompile:
         if self._pool is None:
             return
         self._closing = True
-        procs = list((getattr(self._pool, "_processes", None) or {}).values())
-        self._pool.shutdown(wait=False, cancel_futures=True)
-        for p in procs:             # a warm-up still under way is no longer needed
-            if p.is_alive():
-                p.terminate()
-        for p in procs:
-            p.join()
+        _stop_pool(self._pool)
         self._pool = None
 
     def __enter__(self):

@@ -64,3 +64,33 @@ def test_an_index_entry_of_another_kernel_source_does_not_count(monkeypatch):
     monkeypatch.setattr(build, "source_digest", lambda: "0123456789ab")
     assert kernel_key(SCENE) != now
     assert kernel_key(SCENE.replace(name="other", seeds=(7,))) == kernel_key(SCENE)
+
+
+def test_stopping_the_pool_under_the_command_s_signal_handler_prints_no_traceback():
+    """At the job's end the pool terminates its workers, idle or still compiling; they
+    were forked from a command whose SIGTERM handler raises, and used to print that
+    exception's traceback (the demo's last lines)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = """
+import time
+from concurrent.futures import ProcessPoolExecutor, wait
+from shockbase.signals import stop_on_signals
+from sim.precompile import _init_worker, _stop_pool
+with stop_on_signals():
+    pool = ProcessPoolExecutor(max_workers=2, initializer=_init_worker, initargs=(False,))
+    wait([pool.submit(abs, -1) for _ in range(4)])      # both workers started, now idle
+    busy = pool.submit(time.sleep, 30)                  # one busy again
+    time.sleep(0.5)
+    t0 = time.perf_counter()
+    _stop_pool(pool)
+    print("stopped in", round(time.perf_counter() - t0, 1), "s")
+"""
+    root = Path(__file__).parents[1]
+    r = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr and "Interrupted" not in r.stderr, r.stderr
+    assert float(r.stdout.split()[2]) < 10, r.stdout       # the busy one did not finish
