@@ -9,10 +9,11 @@ TSTAMP := $(VENV)/.installed-test
 
 .PHONY: demo test test-install test-slow bench docs clean
 
+# (Python 3.11's own pip installs a pyproject project in editable mode: no upgrade needed)
 $(STAMP): pyproject.toml
+	@echo "make: installing granular-shock and its dependencies into $(VENV) (first use only, about a minute)"
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e .
+	$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e .
 	touch $(STAMP)
 
 # the test extra (pytest, hypothesis, mpmath, dask, ase) only for the targets that test

@@ -8,9 +8,10 @@ def register(sub) -> None:
     from .figures import FIGURES
 
     d = sub.add_parser("demo", help="the main job on a small embedded default",
-                       description="Every paper figure at the quick scale and the "
-                       "BCK-vs-power fits of the bundled SYNTHETIC curves; writes OUT/report.md, "
-                       "OUT/figures, OUT/fit.")
+                       description="The paper's figures (1-8) simulated at the quick "
+                       "scale, with the BCK-vs-power fits of the bundled SYNTHETIC curves, and "
+                       "the figures beyond the paper (9-14) drawn from their bundled "
+                       "paper-scale runs; writes OUT/report.md, OUT/figures, OUT/fit.")
     d.add_argument("-o", "--out", default="results/demo", help="output folder "
                    "(default results/demo)")
     d.add_argument("--workers", type=int, default=None,

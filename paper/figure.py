@@ -382,8 +382,12 @@ def write_csv(path, columns: dict, comment=""):
 def check_saved_ensembles(figures, ctx) -> None:
     """Before any figure is made: every saved ensemble a figure would write in OUT/data
     may be written (writable; a complete ensemble of another scene there, e.g. from
-    another scale, is replaced only with ctx.force). Raises OutputError."""
+    another scale, is replaced only with ctx.force). Raises OutputError. A bundled
+    figure at the paper scale with reuse writes none: it loads its bundled runs or
+    refuses (:meth:`Context.ensemble`)."""
     for fig in figures:
+        if fig.bundled and ctx.reuse and ctx.scale == "paper":
+            continue
         for v, scene in fig.scenes(ctx.scale):
             path = ctx.data_dir / f"{fig.ensemble_key(v)}.npz"
             check_result_target(path, force=ctx.force, same_scene_ok=scene)

@@ -12,7 +12,7 @@ from shockbase.files import check_writable
 
 from .figure import Context, FigureData, check_saved_ensembles
 from .figures import FIGURES
-from .report import write_report
+from .report import span, write_report
 
 
 @dataclass
@@ -54,12 +54,29 @@ def run_figures(figures=None, scale="quick", out="results/paper", quiet=False,
             raise InputError(f"no figure {n}; figures are {', '.join(map(str, FIGURES))}")
     ctx = Context(scale=scale, out=out, executor=executor, workers=workers, reuse=reuse,
                   log=None if quiet else log, progress=progress, force=force)
-    check_writable(Path(out) / "report.md", "report")
-    check_writable(ctx.figdir / "figure.png", "figure")
-    check_writable(ctx.data_dir / "figure.npz", "figure data")
-    check_saved_ensembles([FIGURES[n] for n in numbers], ctx)
+    _check_outputs(out, [(numbers, ctx)])
+    outcomes: dict = {}
+    report = _reporter(out, outcomes, scale, time.perf_counter())
     with _precompile(numbers, scale, executor, reuse, workers):
-        return _make(numbers, ctx, scale, out, reuse, log)
+        _make(numbers, ctx, reuse, log, outcomes, report)
+    report()
+    return outcomes
+
+
+def _check_outputs(out, jobs) -> None:
+    """Before any work: OUT's report, figures and data may be written, and no saved
+    ensemble of another scene is in the way of any (figures, context) job's."""
+    check_writable(Path(out) / "report.md", "report")
+    for numbers, ctx in jobs:
+        check_writable(ctx.figdir / "figure.png", "figure")
+        check_writable(ctx.data_dir / "figure.npz", "figure data")
+        check_saved_ensembles([FIGURES[n] for n in numbers], ctx)
+
+
+def _reporter(out, outcomes, scale, t_start):
+    """A function that writes OUT/report.md from `outcomes` as they stand."""
+    return lambda: write_report(Path(out) / "report.md", outcomes, scale,
+                                time.perf_counter() - t_start)
 
 
 def _precompile(numbers, scale, executor, reuse, workers):
@@ -74,9 +91,10 @@ def _precompile(numbers, scale, executor, reuse, workers):
     return Precompile([s for n in numbers for _, s in FIGURES[n].scenes(scale)], workers)
 
 
-def _make(numbers, ctx, scale, out, reuse, log) -> dict:
-    outcomes = {}
-    t_all = time.perf_counter()
+def _make(numbers, ctx, reuse, log, outcomes, report) -> None:
+    """Make the figures `numbers` in `ctx` into `outcomes`; on Ctrl-C (or a signal)
+    write the report of what was made (`report`) and stop."""
+    scale = ctx.scale
     for i, n in enumerate(numbers):
         fig = FIGURES[n]
         ctx.label = f"[{i + 1}/{len(numbers)}] figure {n}: "
@@ -89,34 +107,47 @@ def _make(numbers, ctx, scale, out, reuse, log) -> dict:
                                   not ctx.cost.get("loaded"))
         except KeyboardInterrupt:
             outcomes[n] = Outcome(None, "interrupted", time.perf_counter() - t0)
-            write_report(Path(out) / "report.md", outcomes, scale,
-                         time.perf_counter() - t_all)
+            report()
             raise
         except ShockError as exc:       # one failed figure does not stop the rest
             outcomes[n] = Outcome(None, f"{type(exc).__name__}: {exc}",
                                   time.perf_counter() - t0)
         st = "done" if outcomes[n].ok else f"FAILED ({outcomes[n].error})"
         log(f"[paper] figure {n} ({fig.title}, {scale}): {st} in {outcomes[n].wall_s:.1f} s")
-    write_report(Path(out) / "report.md", outcomes, scale, time.perf_counter() - t_all)
-    return outcomes
 
 
 def main_job(out="results/demo", quiet=False, workers=None, progress=False,
              force=False) -> int:
-    """The README's main job: every paper figure at the quick scale, including the
-    BCK-vs-power comparison on the bundled SYNTHETIC datasets (figure 5). Returns the
+    """The README's main job: the paper's figures (1-8) simulated at the quick scale,
+    including the BCK-vs-power comparison on the bundled SYNTHETIC datasets (figure 5),
+    and the figures beyond the paper (9-14) drawn from their bundled paper-scale runs
+    (``shock paper --figure N`` reruns one of those at the quick scale). The latter are
+    drawn first, while the kernels of the former compile in the background. Returns the
     exit status: 0 if every figure was made, 1 otherwise."""
     t0 = time.perf_counter()
-    if not quiet:
-        print(f"[paper] quick-scale figures 1-{max(FIGURES)} (small boxes, short times; "
-              "see the report)", flush=True)
-    res = run_figures(None, "quick", out, quiet, workers=workers, progress=progress,
-                      force=force)
-    failed = [n for n, r in res.items() if not r.ok]
-    if not quiet:
-        print(f"[paper] total {time.perf_counter() - t0:.1f} s"
-              + (f"; figures not made: {failed}" if failed else ""))
-        print(f"[paper] report: {Path(out) / 'report.md'}")
-        print(f"[paper] figures: {Path(out) / 'figures'} (PNG, PDF, CSV); "
-              f"fits of bundled data: {Path(out) / 'fit'}")
+    log = (lambda m: None) if quiet else (lambda m: print(m, file=sys.stdout, flush=True))
+    simulated = [n for n in sorted(FIGURES) if not FIGURES[n].bundled]
+    bundled = [n for n in sorted(FIGURES) if FIGURES[n].bundled]
+    log(f"[paper] figures {span(bundled)} (beyond the paper) from their bundled "
+        f"paper-scale runs, then the paper's figures {span(simulated)} simulated at the "
+        "quick scale (small boxes, short times; see the report)")
+    common = dict(out=out, workers=workers, log=None if quiet else log, progress=progress,
+                  force=force)
+    ctx_bundled = Context(scale="paper", reuse=True, **common)
+    ctx_quick = Context(scale="quick", **common)
+    _check_outputs(out, [(bundled, ctx_bundled), (simulated, ctx_quick)])
+    outcomes: dict = {}
+    scales = {**{n: "paper" for n in bundled}, **{n: "quick" for n in simulated}}
+    report = _reporter(out, outcomes, scales, t0)
+    with _precompile(simulated, "quick", None, False, workers):
+        _make(bundled, ctx_bundled, True, log, outcomes, report)
+        _make(simulated, ctx_quick, False, log, outcomes, report)
+    report()
+    failed = [n for n, r in sorted(outcomes.items()) if not r.ok]
+    log(f"[paper] total {time.perf_counter() - t0:.1f} s"
+        + (f"; figures not made: {failed}" if failed else ""))
+    log(f"[paper] report: {Path(out) / 'report.md'}")
+    log(f"[paper] figures: {Path(out) / 'figures'} (PNG, PDF, CSV); "
+        f"fits of bundled data: {Path(out) / 'fit'}")
     return 1 if failed else 0
+

@@ -11,30 +11,53 @@ from .figure import PERIODIC_FRACTION
 from .figures import FIGURES
 
 
-def write_report(path, outcomes: dict, scale: str, total: float) -> Path:
-    """outcomes: figure number -> Outcome (data or error, wall seconds)."""
+def span(numbers) -> str:
+    """Figure numbers as text: "9-14" when consecutive (three or more), else "1, 3"."""
+    numbers = sorted(numbers)
+    if len(numbers) > 2 and numbers == list(range(numbers[0], numbers[-1] + 1)):
+        return f"{numbers[0]}-{numbers[-1]}"
+    return ", ".join(map(str, numbers))
+
+
+def write_report(path, outcomes: dict, scale, total: float) -> Path:
+    """outcomes: figure number -> Outcome (data or error, wall seconds). scale: the
+    scale of every figure ("quick" or "paper"), or {figure number: scale} when the
+    figures were made at different scales (``shock demo``: the paper's figures at the
+    quick scale, the ones beyond it from their bundled paper-scale runs)."""
+    scales = scale if isinstance(scale, dict) else {n: scale for n in outcomes}
+    kinds = sorted(set(scales[n] for n in outcomes), key=lambda k: k == "paper")
     buf = io.StringIO()
     w = buf.write
-    w(f"# Paper figures from simulation ({scale} scale)\n\n")
-    if scale == "paper":
-        own = [n for n in outcomes if n in FIGURES and not FIGURES[n].paper_scene]
+    w(f"# Paper figures from simulation ({' and '.join(kinds)} scale)\n\n")
+    if "paper" in kinds:
+        at_paper = [n for n in outcomes if scales[n] == "paper"]
+        own = [n for n in at_paper if n in FIGURES and not FIGURES[n].paper_scene]
         parts = []
-        if len(own) < len(outcomes):
+        if len(kinds) > 1:
+            parts.append(f"Figures {span(at_paper)} at the **paper** "
+                         "scale, drawn from their bundled runs (data/ensembles: the runs "
+                         "were made with `shock paper --scale paper`; `shock paper --figure "
+                         "N` reruns one at the quick scale).")
+        if len(own) < len(at_paper):
             parts.append("Scale: **paper** (the scene data/scenes/paper.toml: L = 1000, "
                          "phi = 0.2, r = 0.1, delta = 1e-4, v0 = 1, t to 1e6 t_c, 8 seeds; "
                          "variants as listed).")
         if own:
             parts.append(("" if parts else "Scale: **paper**. ") +
-                         f"Figures {', '.join(map(str, own))} go beyond the paper and start "
+                         f"Figures {span(own)} go beyond the paper and start "
                          "from their own scenes (box, runs and clean window in each row's "
                          "label).")
         w("\n\n".join(parts) + "\n\n")
-    else:
-        w(f"Scale: **{scale}**: small boxes and short times (scenes data/scenes/fig_*.toml), "
-          "2-4 seeds; NOT the paper's L = 1000, t = 1e6, 8 seeds (run `shock paper --scale "
-          "paper` for that). Times in t_c, lengths in diameters. Figures where the front "
-          f"exceeds {PERIODIC_FRACTION} box are shaded and marked 'disturbance nears its "
-          "periodic images'.\n\n")
+    for kind in kinds:
+        if kind == "paper":
+            continue
+        lead = (f"Scale: **{kind}**" if len(kinds) == 1 else "Figures " + span(
+            n for n in outcomes if scales[n] == kind) + f" at the **{kind}** scale")
+        w(f"{lead}: small boxes and short times (scenes data/scenes/fig_*.toml), 2-4 seeds; "
+          "NOT the paper's L = 1000, t = 1e6, 8 seeds "
+          "(run `shock paper --scale paper` for that). Times in t_c, lengths in diameters. "
+          f"Figures where the front exceeds {PERIODIC_FRACTION} box are shaded and marked "
+          "'disturbance nears its periodic images'.\n\n")
     w(f"Clean windows: every row rests only on the samples before its own run's front "
       f"passes {PERIODIC_FRACTION} box (the periodic images are near beyond it); a row "
       "that has no such samples says n/a and why.\n\n")
@@ -56,7 +79,7 @@ def write_report(path, outcomes: dict, scale: str, total: float) -> Path:
         if o.reused:
             cost += "; redrawn from saved figure data"
         w(f"Files: figures/{fig.name}.png/.pdf/.csv; wall {o.wall_s:.1f} s{cost}; "
-          f"scale {scale}.\n\n")
+          f"scale {scales[n]}.\n\n")
         w(f"Paper: {fig.claim}.\n\n")
         if o.error is not None:
             w(f"**Not made: {o.error}**\n\n")
@@ -65,7 +88,7 @@ def write_report(path, outcomes: dict, scale: str, total: float) -> Path:
         for k, v in fig.rows(o.data):
             w(f"| {k} | {v} |\n")
         w("\n")
-    if scale == "paper":
+    if kinds == ["paper"]:
         from . import beads
         rows = beads.report_rows()
         w("## Real beads: a bidisperse mixture and rough disks (beyond the paper)\n\n"

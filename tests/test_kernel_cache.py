@@ -185,3 +185,24 @@ def test_every_kernel_function_python_calls_is_compiled_before_the_first_step():
     eng.positions(), eng.positions(1.0, wrap=False), eng.velocities, eng.counter("events")
     grew = [n for n, f in funcs.items() if set(f.overloads) != before[n]]
     assert grew == []
+
+
+def test_a_long_compilation_says_so_at_least_every_heartbeat(caplog):
+    """A compilation is announced before and after; in between the heartbeat keeps
+    it from being a silence of a minute (issue: 40-75 s with no line)."""
+    import logging
+    import time
+
+    from sim.core import build
+
+    with caplog.at_level(logging.INFO, logger="granular_shock.kernels"):
+        t0 = time.perf_counter()
+        with build.heartbeat("compiling the kernel for test", every=0.05):
+            time.sleep(0.33)
+        took = time.perf_counter() - t0
+    beats = [r.getMessage() for r in caplog.records if r.getMessage().startswith("still ")]
+    assert 3 <= len(beats) <= int(took / 0.05) + 1, beats
+    assert beats[0].startswith("still compiling the kernel for test (") and beats[0].endswith(" s)")
+    n = len(beats)
+    time.sleep(0.2)                     # the thread is gone once the block has ended
+    assert len([r for r in caplog.records if r.getMessage().startswith("still ")]) == n

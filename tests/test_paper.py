@@ -726,3 +726,37 @@ def test_labels_are_mathtext_not_raw_numbers():
     fig = _snapshots.draw(arrays, {"box": 10.0, "front_over_box": [None],
                                    "labels": ["at rest", "moving"], "periodic_fraction": 0.4})
     assert fig.axes[0].get_title() == r"(a) $t = 10^{3}\,t_c$"
+
+
+def test_the_demo_draws_the_figures_beyond_the_paper_from_their_bundles(tmp_path,
+                                                                          monkeypatch, capsys):
+    """shock demo: the paper's figures simulated at the quick scale, the ones beyond
+    it loaded from their bundled paper-scale runs (nothing run, nothing written to
+    OUT/data for them), one report that says which scale each figure is at; a saved
+    ensemble of another scene where a bundled figure's would go is not in the way."""
+    import shutil
+    from pathlib import Path
+
+    import paper.main
+    from paper.report import span
+
+    monkeypatch.setattr(paper.main, "FIGURES", {1: FIGURES[1], 13: FIGURES[13]})
+    (tmp_path / "data").mkdir(parents=True)
+    stale = tmp_path / "data" / f"{FIGURES[13].ensemble_key(FIGURES[13].variants[0])}.npz"
+    other = sorted((Path(paper.__file__).parents[1] / "data" / "ensembles").glob("substrate_*.npz"))[0]
+    shutil.copy(other, stale)                   # a complete ensemble of another scene
+    status = paper.main.main_job(out=tmp_path)
+    out = capsys.readouterr().out
+    assert status == 0, out
+    assert out.index("[paper] figure 13") < out.index("[paper] figure 1 ")   # bundles first
+    report = (tmp_path / "report.md").read_text()
+    assert report.startswith("# Paper figures from simulation (quick and paper scale)")
+    assert "Figures 13 at the **paper** scale, drawn from their bundled runs" in report
+    assert "Figures 1 at the **quick** scale" in report
+    fig1 = report[report.index("## Figure 1:"):report.index("## Figure 13:")]
+    fig13 = report[report.index("## Figure 13:"):]
+    assert "scale quick." in fig1 and "scale paper." in fig13
+    assert "2 of 2 ensembles loaded" in fig13
+    assert stale.read_bytes() == other.read_bytes()     # loaded, not rerun and saved
+    assert (tmp_path / "figures" / f"{FIGURES[13].name}.png").exists()
+    assert span([9, 10, 11, 12]) == "9-12" and span([1, 3]) == "1, 3" and span([4]) == "4"

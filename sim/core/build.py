@@ -19,6 +19,7 @@ import os
 import re
 import sys
 import tempfile
+import threading
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -285,6 +286,7 @@ def source(cfg: KernelConfig) -> str:
 # pruned with their Numba cache when a new one is written
 KEEP_KERNELS = 64
 LOG = logging.getLogger("granular_shock.kernels")
+HEARTBEAT_S = 8.0       # a compilation under way says so at least this often (seconds)
 
 
 def cached_kernels(folder=None) -> list[Path]:
@@ -452,13 +454,41 @@ def compile_entry_points(cfg: KernelConfig, module, calls) -> bool:
         if fresh:
             LOG.info("compiling the event-driven kernel for %s (first use of this "
                      "configuration: about a minute; cached in %s)", cfg.tag, folder)
-        for fn, args in calls:
-            fn.compile(tuple(typeof(a) for a in args))
+        with heartbeat(f"compiling the kernel for {cfg.tag}") if fresh else _nothing():
+            for fn, args in calls:
+                fn.compile(tuple(typeof(a) for a in args))
         if fresh:
             LOG.info("compiled the kernel for %s in %.0f s", cfg.tag,
                      time.perf_counter() - t0)
     _COMPILED.add(module.__name__)
     return fresh
+
+
+@contextmanager
+def heartbeat(what: str, every: float | None = None):
+    """Within the block, log "still <what> (N s)" on ``granular_shock.kernels`` every
+    `every` seconds (default :data:`HEARTBEAT_S`), so that a long compilation is never
+    a silence: the line comes from a thread, as Numba holds this one."""
+    every = HEARTBEAT_S if every is None else float(every)
+    stop = threading.Event()
+    t0 = time.perf_counter()
+
+    def beat():
+        while not stop.wait(every):
+            LOG.info("still %s (%.0f s)", what, time.perf_counter() - t0)
+
+    thread = threading.Thread(target=beat, name="shock-heartbeat", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join()
+
+
+@contextmanager
+def _nothing():
+    yield
 
 
 def announce_on_stderr() -> None:
