@@ -13,7 +13,12 @@ TSTAMP := $(VENV)/.installed-test
 $(STAMP): pyproject.toml
 	@echo "make: installing granular-shock and its dependencies into $(VENV) (first use only, about a minute)"
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e .
+	@echo "$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e ."
+	@$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e . & pid=$$!; \
+	  s=0; while kill -0 $$pid 2>/dev/null; do sleep 1; s=$$((s + 1)); \
+	    if [ $$((s % 8)) -eq 0 ] && kill -0 $$pid 2>/dev/null; then \
+	      echo "make: still installing ($$s s)"; fi; done; \
+	  wait $$pid
 	touch $(STAMP)
 
 # the test extra (pytest, hypothesis, mpmath, dask, ase) only for the targets that test

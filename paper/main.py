@@ -79,16 +79,18 @@ def _reporter(out, outcomes, scale, t_start):
                                 time.perf_counter() - t_start)
 
 
-def _precompile(numbers, scale, executor, reuse, workers):
+def _precompile(numbers, scale, executor, reuse, workers, at_once=False):
     """The figures' kernels compiled ahead in background processes, on local processes
-    only (a cluster's workers compile their own) and not when reusing saved results."""
+    only (a cluster's workers compile their own) and not when reusing saved results
+    (at_once: all configurations at once, :class:`sim.precompile.Precompile`)."""
     from contextlib import nullcontext
 
     from sim.precompile import Precompile
 
     if executor is not None or reuse:
         return nullcontext()
-    return Precompile([s for n in numbers for _, s in FIGURES[n].scenes(scale)], workers)
+    return Precompile([s for n in numbers for _, s in FIGURES[n].scenes(scale)], workers,
+                      at_once=at_once)
 
 
 def _make(numbers, ctx, reuse, log, outcomes, report) -> None:
@@ -139,7 +141,7 @@ def main_job(out="results/demo", quiet=False, workers=None, progress=False,
     outcomes: dict = {}
     scales = {**{n: "paper" for n in bundled}, **{n: "quick" for n in simulated}}
     report = _reporter(out, outcomes, scales, t0)
-    with _precompile(simulated, "quick", None, False, workers):
+    with _precompile(simulated, "quick", None, False, workers, at_once=True):
         _make(bundled, ctx_bundled, True, log, outcomes, report)
         _make(simulated, ctx_quick, False, log, outcomes, report)
     report()

@@ -34,6 +34,7 @@ __all__ = ["Precompile", "warm_scene", "kernel_key"]
 
 SMALL_BOX = 40.0        # diameters: a few hundred particles, built in well under a second
 INDEX = "precompiled.json"
+MAX_AT_ONCE = 4         # warm-up processes at most with at_once (about 0.3 GB each)
 
 
 def kernel_key(scene: Scene) -> str:
@@ -128,10 +129,14 @@ class Precompile:
     Scenes whose kernels the index says are compiled are skipped; sticky scenes need
     none. A warm-up that fails is reported in one line on the logger
     ``granular_shock.kernels`` (the run then compiles for itself and reports its own
-    error, if any). Use as a context manager, or call :meth:`close` when the job ends
-    (stops the warm-ups still under way; the caches they wrote are kept)."""
+    error, if any). at_once=True starts every warm-up at once (one process each, at
+    most :data:`MAX_AT_ONCE`), for a job that has other work for the cores before its
+    first run (``shock demo``): the configurations then compile side by side instead
+    of the last ones holding up the runs at the end. Use as a context manager, or call
+    :meth:`close` when the job ends (stops the warm-ups still under way; the caches
+    they wrote are kept)."""
 
-    def __init__(self, scenes, workers: int | None = None):
+    def __init__(self, scenes, workers: int | None = None, at_once: bool = False):
         from .ensemble import default_workers
 
         self.folder = build.kernel_dir()
@@ -151,7 +156,7 @@ class Precompile:
         self.scenes = list(jobs.values())
         if not jobs:
             return
-        n = max(1, min(len(jobs), workers or default_workers()))
+        n = max(1, min(len(jobs), MAX_AT_ONCE if at_once else workers or default_workers()))
         self._pool = ProcessPoolExecutor(max_workers=n, initializer=_init_worker,
                                          initargs=(build.announcing(),))
         self.futures = []

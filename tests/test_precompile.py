@@ -94,3 +94,38 @@ with stop_on_signals():
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr and "Interrupted" not in r.stderr, r.stderr
     assert float(r.stdout.split()[2]) < 10, r.stdout       # the busy one did not finish
+
+
+def test_at_once_starts_every_warm_up_together_and_the_default_one_per_core(monkeypatch,
+                                                                            tmp_path):
+    """shock demo compiles its configurations side by side from the start (at_once),
+    capped at MAX_AT_ONCE processes; otherwise the pool has one process per core."""
+    import sim.precompile as pc
+
+    sizes = []
+
+    class FakePool:
+        def __init__(self, max_workers, **kw):
+            sizes.append(max_workers)
+
+        def submit(self, fn, *a):
+            from concurrent.futures import Future
+            f = Future()
+            f.set_result(None)
+            return f
+
+        def shutdown(self, **kw):
+            pass
+
+    monkeypatch.setattr(pc, "ProcessPoolExecutor", FakePool)
+    monkeypatch.setattr(pc, "default_workers", lambda: 2, raising=False)
+    monkeypatch.setattr("sim.ensemble.default_workers", lambda: 2)
+    monkeypatch.setenv("SHOCK_KERNEL_DIR", str(tmp_path / "k"))
+    scenes = [SCENE.replace(name=f"s{i}", dim=2 if i < 3 else 3, box=20.0 + i,
+                            effects={"ambient": {"lam": 0.01 * (i + 1), "relax_time": 1.0}})
+              for i in range(6)]
+    for at_once, want in ((False, 2), (True, pc.MAX_AT_ONCE), ):
+        Precompile(scenes, at_once=at_once).close()
+        assert sizes[-1] == want
+    Precompile(scenes[:3], at_once=True).close()
+    assert sizes[-1] == 3
