@@ -9,12 +9,14 @@ TSTAMP := $(VENV)/.installed-test
 
 .PHONY: demo test test-install test-slow bench docs clean
 
-# (Python 3.11's own pip installs a pyproject project in editable mode: no upgrade needed)
+# Python 3.11's own pip installs a pyproject project in editable mode (no upgrade needed).
+# --no-compile: the first import writes the bytecode of the modules it loads, instead of pip
+# compiling every module of every dependency (docs/engine-benchmarks.md, "first run")
 $(STAMP): pyproject.toml
-	@echo "make: installing granular-shock and its dependencies into $(VENV) (first use only, about a minute)"
+	@echo "make: installing granular-shock and its dependencies into $(VENV) (first use only)"
 	$(PYTHON) -m venv $(VENV)
-	@echo "$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e ."
-	@$(BIN)/python -m pip install --progress-bar off --disable-pip-version-check -e . & pid=$$!; \
+	@echo "$(BIN)/python -m pip install --no-compile --progress-bar off --disable-pip-version-check -e ."
+	@$(BIN)/python -m pip install --no-compile --progress-bar off --disable-pip-version-check -e . & pid=$$!; \
 	  s=0; while kill -0 $$pid 2>/dev/null; do sleep 1; s=$$((s + 1)); \
 	    if [ $$((s % 8)) -eq 0 ] && kill -0 $$pid 2>/dev/null; then \
 	      echo "make: still installing ($$s s)"; fi; done; \
@@ -25,7 +27,7 @@ $(STAMP): pyproject.toml
 # (and bench: mpmath): the demo's venv has 24 distributions instead of 50, 640 MB of 732
 # (2026-12-21, pip 26.3 on Python 3.11)
 $(TSTAMP): $(STAMP)
-	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/python -m pip install -q --no-compile -e '.[test]'
 	touch $(TSTAMP)
 
 demo: $(STAMP)
