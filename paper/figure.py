@@ -17,6 +17,7 @@ from shockbase.files import atomic_savez, atomic_write_text
 from shockbase.files import slug as _slug
 from shockbase.readers import content, read_npz
 from sim import RunStoppedError, Scene, load_ensemble, read_result, run_ensemble
+from sim.ensemble import check_executor
 from sim.results import (check_result_target, save_result, scene_differences,
                          stored_scene_hash)
 
@@ -146,6 +147,7 @@ class Context:
 
     def __post_init__(self):
         self.out = Path(self.out)
+        check_executor(self.executor, self.workers)
         if self.scale not in SCALES:
             raise InputError(f"scale must be one of {', '.join(SCALES)}, got {self.scale!r}")
 

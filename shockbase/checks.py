@@ -21,7 +21,7 @@ from .errors import InputError
 
 __all__ = ["real", "integer", "choice", "boolean", "as_float", "check_not_nan", "broadcast",
            "check_dimension", "check_nonnegative", "check_positive", "check_finite",
-           "scalar_or_array", "as_1d", "positive_finite"]
+           "scalar_or_array", "as_1d", "positive_finite", "short_repr"]
 
 
 # ---- scalars -----------------------------------------------------------------------
@@ -95,11 +95,11 @@ def as_float(x, name: str) -> np.ndarray:
         a = np.asarray(x, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
         raise InputError(f"{name} must be a real number or array of them, got "
-                         f"{_short_repr(x)}") from None
+                         f"{short_repr(x)}") from None
     return a
 
 
-def _short_repr(x) -> str:
+def short_repr(x) -> str:
     text = repr(x)
     return text if len(text) <= 60 else text[:57] + "..."
 

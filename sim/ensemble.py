@@ -11,16 +11,16 @@ import socket
 from concurrent.futures import (FIRST_COMPLETED, Executor, ProcessPoolExecutor,
                                 wait)
 
-from shockbase import signals
+from shockbase import checks, signals
 from shockbase.errors import InputError
 
 from .core.engine import RunStoppedError
 from .initial import WORKER_BYTES, check_count, check_feasible
 from .results import EnsembleResult
 from .runner import run_scene
-from .scene import Scene
+from .scene import Scene, as_scene
 
-__all__ = ["run_ensemble", "make_executor", "default_workers"]
+__all__ = ["run_ensemble", "make_executor", "default_workers", "check_executor"]
 
 
 def default_workers() -> int:
@@ -29,6 +29,25 @@ def default_workers() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
         return os.cpu_count() or 1
+
+
+def check_executor(executor, max_workers=None) -> None:
+    """Refuse, in one line, an `executor` that is neither None nor an object with a
+    callable ``submit`` (a concurrent.futures-style executor), and `max_workers` that is
+    neither None nor a whole number >= 1. The usual slip: passing the pair that
+    :func:`make_executor` returns as the executor."""
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        what = type(executor).__name__
+        hint = ("make_executor returns a pair: executor, workers = sim.make_executor(...), "
+                "then pass executor=executor and the workers separately"
+                if isinstance(executor, tuple) else
+                'a spec such as "dask://HOST:PORT" goes through sim.make_executor first'
+                if isinstance(executor, str) else
+                "pass None (local processes) or a concurrent.futures-style executor")
+        raise InputError(f"executor must be None or an executor with a submit method, "
+                         f"got {checks.short_repr(executor)} (a {what}); {hint}")
+    if max_workers is not None:
+        checks.integer(max_workers, "max_workers", lo=1)
 
 
 _QUEUE = None      # a worker's progress queue (set by the pool's initializer)
@@ -92,6 +111,8 @@ def run_ensemble(scene: Scene, executor: Executor | None = None,
     """
     from .progress import EnsembleProgress
 
+    as_scene(scene)
+    check_executor(executor, max_workers)
     own = executor is None
     serial = own and (len(scene.seeds) == 1 or max_workers == 1)
     workers = 1 if serial else min(len(scene.seeds), max_workers or default_workers())

@@ -25,7 +25,7 @@ from .observables import measure
 from .results import (SCHEMA, UNITS, RunResult, Snapshot, existing_meta, pack_snapshots,
                       unpack_snapshots)
 from .schedule import sample_times
-from .scene import Scene
+from .scene import Scene, as_scene
 
 __all__ = ["run_scene", "write_checkpoint", "read_checkpoint", "check_checkpoint"]
 
@@ -70,6 +70,7 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     (:func:`sim.core.engine.project_events`) - pass ``sim.core.EVENT_LIMIT`` (1e12:
     days of work), so a hopeless t_end is refused after its first samples.
     """
+    as_scene(scene)
     seed = scene.seeds[0] if seed is None else int(seed)
     t_wall0 = time.perf_counter()
     loaded = None

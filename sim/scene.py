@@ -315,6 +315,16 @@ class Scene:
         atomic_write_text(path, self.to_toml())
 
 
+def as_scene(value, name: str = "scene") -> Scene:
+    """`value` if it is a :class:`Scene`; anything else (a dict, a TOML path, a result)
+    is refused in one line that says how to make one."""
+    if not isinstance(value, Scene):
+        raise InputError(f"{name} must be a sim.Scene (sim.Scene(name=..., ...), "
+                         f"sim.Scene.load(path) or sim.Scene.from_dict(d)), got a "
+                         f"{type(value).__name__}")
+    return value
+
+
 def _seq(v, name):
     if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
         raise InputError(f"{name} must be a list, got {v!r}")

@@ -169,9 +169,10 @@ def check_sweep(scenes, executor=None, max_workers=None) -> None:
     the runs that go at once on local processes), and all of them together stay within
     the event limit in the samples they read."""
     from .core.engine import EVENT_LIMIT
-    from .ensemble import default_workers
+    from .ensemble import check_executor, default_workers
     from .initial import cost_parts
 
+    check_executor(executor, max_workers)
     reads = 0.0
     for s in scenes:
         k = min(len(s.seeds), max_workers or default_workers())

@@ -309,6 +309,23 @@ def test_compare_models(t, R, sigma, models):
             _finite([v for v, _ in f.params.values()])
 
 
+TINY_SCENE = sim.Scene(name="tiny", box=30.0, t_end=10.0, n_samples=3, seeds=(1, 2))
+
+
+@fuzz(30, scene=st.one_of(st.just(TINY_SCENE), values), executor=st.one_of(
+          values.filter(lambda v: v is not None), st.tuples(st.none(), st.integers(1, 4))),
+      workers=st.one_of(st.none(), scalars), examples=[
+          {"scene": TINY_SCENE, "executor": (None, 1), "workers": None},   # found: a
+          {"scene": TINY_SCENE, "executor": "serial", "workers": 2},       # deep traceback
+          {"scene": {"name": "x"}, "executor": 1, "workers": 0}])
+def test_ensemble_arguments(scene, executor, workers):
+    """Whatever is passed as the executor (never a real one here), the scene or the
+    workers of run_ensemble and run_sweep, it is one line before any run."""
+    assert one_error(lambda: sim.run_ensemble(scene, executor=executor,
+                                              max_workers=workers)) is None
+    assert one_error(lambda: sim.sweep.check_sweep([TINY_SCENE], executor, workers)) is None
+
+
 # ---- 5. nothing lost: a command twice, interrupted and not, with and without --force --
 def _readable_and_complete(p: Path) -> bool:
     """Whether `p` is a complete file of its kind (read by the guarded readers)."""

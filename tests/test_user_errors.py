@@ -309,6 +309,48 @@ def test_an_unreachable_dask_scheduler_fails_at_once(capsys, tmp_path):
         sim.make_executor("dask://nohost")
 
 
+@pytest.mark.parametrize("kw, words", [
+    ({"executor": (None, 1)}, "executor, workers = sim.make_executor"),
+    ({"executor": "dask://127.0.0.1:8786"}, "goes through sim.make_executor"),
+    ({"executor": object()}, "with a submit method"),
+    ({"max_workers": 0}, "max_workers must be a whole number >= 1, got 0"),
+    ({"max_workers": "2"}, "max_workers must be a whole number >= 1"),
+])
+def test_a_wrong_executor_or_worker_count_is_one_line_before_any_run(monkeypatch, kw,
+                                                                    words):
+    import paper.figure
+    import sim.runner
+    import sim.sweep
+
+    def no_run(*a, **k):
+        raise AssertionError("a run started")
+    monkeypatch.setattr(sim.runner, "build_system", no_run)
+    monkeypatch.setattr(sim.ensemble, "run_scene", no_run)
+    s = sim.Scene(name="tiny", box=40.0, t_end=50.0, n_samples=5, seeds=(1, 2))
+    with pytest.raises(InputError, match=re.escape(words)) as info:
+        sim.run_ensemble(s, **kw)
+    assert "\n" not in str(info.value)
+    executor, workers = kw.get("executor"), kw.get("max_workers")
+    with pytest.raises(InputError, match=re.escape(words)):
+        sim.sweep.check_sweep([s], executor, workers)
+    with pytest.raises(InputError, match=re.escape(words)):
+        paper.figure.Context(scale="quick", out="unused", executor=executor, workers=workers)
+
+
+def test_run_ensemble_and_run_scene_want_a_scene():
+    for f in (sim.run_ensemble, sim.run_scene):
+        with pytest.raises(InputError, match="scene must be a sim.Scene .* got a dict"):
+            f({"name": "tiny", "box": 40.0})
+
+
+def test_a_real_executor_passes_the_check():
+    from concurrent.futures import ThreadPoolExecutor
+
+    sim.ensemble.check_executor(None, None)
+    with ThreadPoolExecutor(1) as ex:
+        sim.ensemble.check_executor(ex, 3)
+
+
 def test_memory_is_estimated_before_building(monkeypatch):
     import sim.initial
     from sim.core.state import n_cells_total, state_bytes
