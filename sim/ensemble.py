@@ -20,7 +20,8 @@ from .results import EnsembleResult
 from .runner import run_scene
 from .scene import Scene, as_scene
 
-__all__ = ["run_ensemble", "make_executor", "default_workers", "check_executor"]
+__all__ = ["run_ensemble", "make_executor", "default_workers", "check_executor",
+           "DaskExecutor"]
 
 
 def default_workers() -> int:
@@ -215,7 +216,11 @@ def _parallel(scene, executor, workers, bar, runs, state):
 def make_executor(spec: str | None, workers: int | None = None):
     """(executor, max_workers) for run_ensemble from a spec: None or "local" (local
     processes, `workers` of them), "serial" (one after another in this process), or
-    "dask://HOST:PORT" (a Dask cluster; needs the optional dask[distributed])."""
+    "dask://HOST:PORT" (a Dask cluster; needs the optional dask[distributed]; the
+    executor is a :class:`DaskExecutor`, whose ``shutdown()`` closes the client it
+    opened: ``with executor: ...``). The two go to run_ensemble separately:
+    ``ex, workers = make_executor(spec); run_ensemble(scene, executor=ex,
+    max_workers=workers)``."""
     if workers is not None and workers < 1:
         raise InputError(f"workers must be >= 1, got {workers}")
     if workers is not None and spec in (None, "local"):
@@ -238,8 +243,26 @@ def make_executor(spec: str | None, workers: int | None = None):
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler at {address} "
                              f"({type(exc).__name__}: {exc})") from None
-        return client.get_executor(), workers
+        return DaskExecutor(client), workers
     raise InputError(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
+
+
+class DaskExecutor(Executor):
+    """The executor of a Dask client that :func:`make_executor` opened: ``submit`` goes
+    to the cluster (``client.get_executor()``), and ``shutdown()`` (or leaving a ``with``
+    block) also closes the client, so that the cluster can stop without a client
+    trying to reconnect to it."""
+
+    def __init__(self, client):
+        self.client = client
+        self._executor = client.get_executor()
+
+    def submit(self, fn, /, *args, **kwargs):
+        return self._executor.submit(fn, *args, **kwargs)
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        self._executor.shutdown(wait=wait and not cancel_futures)
+        self.client.close()
 
 
 def _probe_scheduler(address, timeout=3.0) -> None:

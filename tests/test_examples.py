@@ -11,20 +11,31 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+import sim
 
 ROOT = Path(__file__).parents[1]
 EXAMPLES = ROOT / "examples"
 PNG = b"\x89PNG\r\n\x1a\n"
+COMPILE_NOTE = "shock: "        # a kernel-compilation notice (sim.core.build), if shown
 
 
-def run_example(name, tmp_path):
+def run_example(name, tmp_path, clean_stderr=False):
+    """(stdout, output folder) of examples/NAME run in a fresh interpreter;
+    clean_stderr: nothing on stderr but kernel-compilation notes (no warning, no
+    traceback, no log line from a library)."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
     out = tmp_path / "out"
     proc = subprocess.run([sys.executable, str(EXAMPLES / name), "--out", str(out)],
                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
+    if clean_stderr:
+        noise = [ln for ln in proc.stderr.splitlines()
+                 if ln.strip() and not ln.lstrip().startswith(COMPILE_NOTE)]
+        assert not noise, proc.stderr[-3000:]
     return proc.stdout, out
 
 
@@ -49,7 +60,8 @@ def figure(text):
 
 def test_every_example_is_tested():
     tested = {"blast_and_fit.py", "digitized_curve.py", "bidisperse_gas.py",
-              "ambient_crossover.py", "theory_check.py", "checkpoint_resume.py"}
+              "ambient_crossover.py", "theory_check.py", "checkpoint_resume.py",
+              "dask_ensemble.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
     for p in EXAMPLES.glob("*.py"):
         assert p.read_text().startswith('"""'), f"{p.name} needs a docstring (the gallery's text)"
@@ -119,3 +131,28 @@ def test_checkpoint_resume(tmp_path):
     assert "bit-identical to the uninterrupted run: True" in out
     assert "continued to t = 316.2 t_c (21 samples" in out and "kept: True" in out
     assert (folder / "resume_longer.npz").is_file() and (folder / "resume_longer.json").is_file()
+
+
+def test_dask_ensemble(tmp_path):
+    out, folder = run_example("dask_ensemble.py", tmp_path, clean_stderr=True)
+    assert re.search(r"cluster: 2 workers, scheduler dask://[\d.]+:\d+", out), out
+    assert "4 runs on the cluster" in out and "13 samples to t = 300 t_c" in out
+    assert "bit-identical to local processes (radius, moving, collisions): True" in out
+    ens = sim.load_ensemble(folder / "dask_ensemble.npz")
+    assert [r.meta["seed"] for r in ens.runs] == [1, 2, 3, 4]
+    # one seed run again here, in this process: the cluster's numbers, bit for bit
+    again = sim.run_scene(ens.scene, 3)
+    assert np.array_equal(again.series["radius"], ens.stack("radius")[2])
+    assert np.array_equal(again.series["collisions"], ens.stack("collisions")[2])
+    printed = [float(x) for x in re.findall(r"R\(t_end\) = ([\d.]+) diameters, \d+", out)]
+    assert printed == pytest.approx(ens.stack("radius")[:, -1], abs=1e-6)
+    # the printed mean and standard error are those of the four runs (ddof = 1)
+    mean, err = number(r"mean R\(t_end\) = ([\d.]+) \+- ([\d.]+)", out)
+    last = ens.stack("radius")[:, -1]
+    assert mean == pytest.approx(last.mean(), abs=1e-3)
+    assert err == pytest.approx(last.std(ddof=1) / 2, abs=1e-3)
+    # a blast: R grows like ~t^{1/3} (a small box: a little below) and stays inside it
+    t, R = ens.t, ens.series["radius"]
+    late = t >= 25
+    slope = np.polyfit(np.log(t[late]), np.log(R[late]), 1)[0]
+    assert 0.25 < slope < 0.40 and R[-1] < 0.5 * ens.scene.box, (slope, R[-1])

@@ -2,7 +2,7 @@
 import distributed  # the test extra installs dask[distributed]
 import numpy as np
 
-from sim import Scene, run_ensemble
+from sim import Scene, make_executor, run_ensemble
 
 SCENE = Scene(name="ex", box=60.0, t_end=300.0, n_samples=10, seeds=(1, 2),
               observables=("radius", "moving", "collisions"))
@@ -11,9 +11,14 @@ SCENE = Scene(name="ex", box=60.0, t_end=300.0, n_samples=10, seeds=(1, 2),
 def test_dask_local_cluster_matches_local_processes():
     local = run_ensemble(SCENE, max_workers=2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        remote = run_ensemble(SCENE, executor=client.get_executor())
+                                  dashboard_address=None) as cluster:
+        # the toolkit's own path: a dask:// spec through make_executor
+        ex, workers = make_executor("dask://" + cluster.scheduler_address)
+        with ex:
+            remote = run_ensemble(SCENE, executor=ex, max_workers=workers)
+        # leaving the block closed the client (else it would try to reconnect to the
+        # stopped cluster, with tracebacks on stderr)
+        assert ex.client.status == "closed"
     for name in ("radius", "moving", "collisions"):
         np.testing.assert_array_equal(local.stack(name), remote.stack(name))
 
