@@ -14,11 +14,12 @@ from .core import (Engine, EventLimitError, EvolveResult, InelasticCollapseError
                    RunStoppedError, StateView, evolve)
 from .ensemble import make_executor, run_ensemble
 from .initial import build_system, random_packing
-from .results import EnsembleResult, RunResult, load_ensemble, read_result, write_result
+from .results import (EnsembleResult, RunResult, load_ensemble, load_result,
+                      read_result, write_result)
 from .runner import run_scene
 from .scene import Scene
 
 __all__ = ["Engine", "RunStoppedError", "InelasticCollapseError", "EventLimitError", "StateView", "EvolveResult", "evolve",
            "Scene", "build_system", "random_packing", "run_scene", "run_ensemble",
            "make_executor", "RunResult", "EnsembleResult", "write_result", "read_result",
-           "load_ensemble"]
+           "load_ensemble", "load_result"]

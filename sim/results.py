@@ -50,9 +50,8 @@ UNITS = {"t": "t_c = 1/(v0 n^(1/d))", "length": "particle diameter",
          "energy": "mass * velocity^2", "radial_momentum": "mass * velocity"}
 
 __all__ = ["SCHEMA", "UNITS", "Snapshot", "RunResult", "EnsembleResult", "MeanSeries",
-           "write_result",
-           "read_result", "load_ensemble", "merge_runs", "export_curve", "pack_snapshots",
-           "unpack_snapshots", "result_paths", "partial_paths", "check_result_target",
+           "write_result", "read_result", "load_ensemble", "load_result", "merge_runs",
+           "export_curve", "pack_snapshots", "unpack_snapshots", "result_paths", "partial_paths", "check_result_target",
            "save_result", "existing_meta", "is_npz", "stored_scene_hash",
            "scene_differences"]
 
@@ -477,6 +476,28 @@ def load_ensemble(path) -> EnsembleResult:
         return EnsembleResult(scene, runs)
 
 
+def load_result(path) -> "RunResult | EnsembleResult":
+    """The result in a file written by :func:`write_result`, read back as what was
+    written: a :class:`RunResult` for a run's file, an :class:`EnsembleResult` for an
+    ensemble's, so that both read the same way (``res.t``, ``res.series[name]``,
+    ``res.mean(name)``, ``res.stderr(name)``, ``res.n_runs``). Series are the scene's
+    recorded observables (derived ones are recomputed by ``mean``); units as in the
+    module docstring (times in t_c, lengths in diameters)."""
+    arrays, meta = read_result(path)
+    if "runs" in meta:
+        return load_ensemble(path)
+    return _run_of(arrays, meta, path)
+
+
+def _run_of(arrays, meta, path) -> "RunResult":
+    """The RunResult of a single run's file (its arrays and meta from read_result)."""
+    with content(path, "result file"):
+        scene = _scene_of(meta, path)
+        t = arrays["t"]
+        series = {n: _series(arrays[n], len(t), n) for n in scene.observables}
+        return RunResult(t, series, unpack_snapshots(arrays), meta)
+
+
 def _scene_of(meta, path) -> Scene:
     """The scene recorded in a file's metadata (errors name the file)."""
     try:
@@ -504,12 +525,7 @@ def merge_runs(paths, scene: Scene) -> EnsembleResult:
     for path in paths:
         arrays, meta = read_result(path)
         if "runs" not in meta:                # a single run's file
-            with content(path, "result file"):
-                run_scene_ = _scene_of(meta, path)
-                series = {n: _series(arrays[n], len(arrays["t"]), n)
-                          for n in run_scene_.observables}
-                ens = EnsembleResult(run_scene_, [RunResult(arrays["t"], series,
-                                                            unpack_snapshots(arrays), meta)])
+            ens = EnsembleResult(_scene_of(meta, path), [_run_of(arrays, meta, path)])
         else:
             ens = load_ensemble(path)
         if ens.scene.hash(ignore=("seeds",)) != want:

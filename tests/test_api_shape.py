@@ -98,3 +98,21 @@ def test_every_dataclass_docstring_names_its_fields(qual, cls):
     doc = cls.__doc__ or ""
     missing = [f.name for f in dataclasses.fields(cls) if f"``{f.name}``" not in doc]
     assert not missing, f"{qual}: docstring does not name fields {missing}"
+
+
+def test_load_result_gives_back_what_was_written(tmp_path):
+    s = sim.Scene(name="tiny", box=30.0, t_end=20.0, n_samples=4, seeds=(1, 2),
+                  observables=("radius", "moving", "collisions"))
+    run, ens = sim.run_scene(s, 2), sim.run_ensemble(s, max_workers=1)
+    a = sim.load_result(sim.write_result(run, tmp_path / "run"))
+    b = sim.load_result(sim.write_result(ens, tmp_path / "ens"))
+    assert type(a) is RunResult and type(b) is EnsembleResult
+    assert a.meta["seed"] == 2 and a.status == "complete" and b.n_runs == 2
+    for got, want in ((a, run), (b, ens)):
+        for name in ("radius", "moving", "N_times_R"):      # N_times_R: derived
+            np.testing.assert_array_equal(got.mean(name), want.mean(name))
+        np.testing.assert_array_equal(got.t, want.t)
+    np.testing.assert_array_equal(b.stack("radius")[1], a.series["radius"])   # seed 2
+    # a run file through the ensemble reader still says what it holds
+    with pytest.raises(sim.results.InputError, match="holds a single run"):
+        sim.load_ensemble(tmp_path / "run.npz")

@@ -61,7 +61,7 @@ def figure(text):
 def test_every_example_is_tested():
     tested = {"blast_and_fit.py", "digitized_curve.py", "bidisperse_gas.py",
               "ambient_crossover.py", "theory_check.py", "checkpoint_resume.py",
-              "dask_ensemble.py"}
+              "dask_ensemble.py", "read_results.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
     for p in EXAMPLES.glob("*.py"):
         assert p.read_text().startswith('"""'), f"{p.name} needs a docstring (the gallery's text)"
@@ -156,3 +156,45 @@ def test_dask_ensemble(tmp_path):
     late = t >= 25
     slope = np.polyfit(np.log(t[late]), np.log(R[late]), 1)[0]
     assert 0.25 < slope < 0.40 and R[-1] < 0.5 * ens.scene.box, (slope, R[-1])
+
+
+def test_read_results(tmp_path):
+    out, folder = run_example("read_results.py", tmp_path)
+    # the files, read here with numpy alone: the format the example describes
+    with np.load(folder / "blast_run.npz") as z:
+        run = {k: z[k] for k in z.files}
+    with np.load(folder / "blast_ensemble.npz") as z:
+        ens = {k: z[k] for k in z.files}
+    meta = json.loads((folder / "blast_ensemble.json").read_text())
+    assert meta["kind"] == "ensemble" and meta["n_runs"] == 3
+    assert json.loads(str(ens["meta_json"])) == meta        # the same metadata twice
+    assert meta["units"]["t"].startswith("t_c") and "diameter" in meta["units"]["length"]
+    assert ens["radius_runs"].shape == (3, 13) and run["radius"].shape == (13,)
+    # the ensemble's columns are the mean and standard error (ddof = 1) of its runs,
+    # and its seed-1 row is the single run of seed 1
+    assert np.allclose(ens["radius_mean"], ens["radius_runs"].mean(axis=0), rtol=1e-12)
+    assert np.allclose(ens["radius_stderr"], ens["radius_runs"].std(axis=0, ddof=1)
+                       / np.sqrt(3), rtol=1e-12)
+    assert np.array_equal(ens["radius_runs"][0], run["radius"])
+    assert "run read back bit for bit: True; the ensemble's seed-1 run is the same run: " \
+           "True" in out
+    # what was printed is what the files hold
+    (r_run,) = number(r"run: RunResult, 1 run\(s\), 13 samples, R\(300 t_c\) = ([\d.]+) "
+                      r"\+- nan", out)
+    r_ens, e_ens = number(r"ensemble: EnsembleResult, 3 run\(s\), 13 samples, "
+                          r"R\(300 t_c\) = ([\d.]+) \+- ([\d.]+)", out)
+    assert r_run == pytest.approx(run["radius"][-1], abs=1e-3)
+    assert (r_ens, e_ens) == pytest.approx((ens["radius_mean"][-1],
+                                            ens["radius_stderr"][-1]), abs=1e-3)
+    # the bundled paper-scale ensemble: its slope over t >= 100 t_c, fitted here by
+    # least squares on ln R, is the printed alpha (t^{1/3}-like, drifting a little up)
+    bundled = sim.load_result(ROOT / "data" / "ensembles" / "late_2d_step_delta=1e-4.npz")
+    assert isinstance(bundled, sim.EnsembleResult) and bundled.n_runs == 2
+    assert bundled.scene.box == 1000.0 and bundled.t[-1] == pytest.approx(1e6)
+    t, R = bundled.t, bundled.series["radius"]
+    w = t >= 100
+    ls = np.polyfit(np.log(t[w]), np.log(R[w]), 1)[0]
+    (alpha,) = number(r"bundled on t >= 100 t_c: alpha = ([\d.]+)", out)
+    assert 0.30 < alpha < 0.37 and abs(alpha - ls) < 0.01, (alpha, ls)
+    assert "verdict:" in out
+    assert_png(figure(out))
