@@ -35,7 +35,8 @@ import numpy as np
 
 from shockbase.errors import InputError
 
-from .core.registry import Column, Effect, Param, StateArray, register
+from .core.registry import (Column, Effect, Param, StateArray, register,
+                            seal_package_effects)
 
 __all__ = ["AMBIENT", "HOPPING", "RESTITUTION_LAW", "VISCOELASTIC", "IMPULSE_POINTS",
            "MOMENTUM_BUDGET", "SIZES", "SPIN", "DRAG", "FRICTION",
@@ -613,3 +614,5 @@ FRICTION = register(Effect(
     conflicts=("hopping", "drag"),
     readout={"energy_drained": _drained_readout("friction")},
 ))
+
+seal_package_effects()       # entries registered after this come from outside the package

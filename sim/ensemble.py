@@ -15,6 +15,7 @@ from shockbase import checks, signals
 from shockbase.errors import InputError
 
 from .core.engine import RunStoppedError
+from .core.registry import install, shipped
 from .initial import WORKER_BYTES, check_count, check_feasible
 from .results import EnsembleResult
 from .runner import run_scene
@@ -60,7 +61,11 @@ def _init_worker(queue):
 
 
 def _run_seed(args):
-    scene_dict, seed = args
+    """One seed in a worker: (scene as a dict, seed, the effect entries registered
+    from outside the package that the scene names; a fresh worker process has only the
+    package's)."""
+    scene_dict, seed, entries = args
+    install(entries)
     progress = False
     if _QUEUE is not None:
         from .progress import QueueReporter
@@ -171,7 +176,9 @@ def _parallel(scene, executor, workers, bar, runs, state):
         except Exception:         # noqa: BLE001 - empty (or a broken queue after Ctrl-C)
             pass
 
-    futures = [executor.submit(_run_seed, (scene.to_dict(), s)) for s in scene.seeds]
+    entries = shipped(scene.effects)
+    futures = [executor.submit(_run_seed, (scene.to_dict(), s, entries))
+               for s in scene.seeds]
     seed_of = dict(zip(futures, scene.seeds))
     outcome = {}
     try:

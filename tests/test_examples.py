@@ -61,7 +61,7 @@ def figure(text):
 def test_every_example_is_tested():
     tested = {"blast_and_fit.py", "digitized_curve.py", "bidisperse_gas.py",
               "ambient_crossover.py", "theory_check.py", "checkpoint_resume.py",
-              "dask_ensemble.py", "read_results.py"}
+              "dask_ensemble.py", "read_results.py", "add_an_effect.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
     for p in EXAMPLES.glob("*.py"):
         assert p.read_text().startswith('"""'), f"{p.name} needs a docstring (the gallery's text)"
@@ -197,4 +197,38 @@ def test_read_results(tmp_path):
     (alpha,) = number(r"bundled on t >= 100 t_c: alpha = ([\d.]+)", out)
     assert 0.30 < alpha < 0.37 and abs(alpha - ls) < 0.01, (alpha, ls)
     assert "verdict:" in out
+    assert_png(figure(out))
+
+
+def test_add_an_effect(tmp_path):
+    from sim.core.build import KernelConfig
+
+    out, _ = run_example("add_an_effect.py", tmp_path)
+    assert "in its TOML: [effects.cavity] radius = 6.0" in out
+    assert "refused: effects.cavity.radius must be <= box / 4 = 20, got 30" in out
+    rows = {name: (int(n), float(r), int(m)) for name, n, r, m in re.findall(
+        r"^(\w+): (\d+) particles, closest background particle ([\d.]+) diameters from "
+        r"the impulse point, removed (\d+)", out, re.M)}
+    (n_u, r_u, m_u), (n_c, r_c, m_c) = rows["uniform"], rows["cavity"]
+    assert m_u == 0 and r_u < 6.0 <= r_c and n_u - n_c == m_c, rows
+    # the cavity held about n pi a^2 background disks (n the number density, a = 6;
+    # a little fewer: the impulse disks at the centre take some of its area)
+    expected = n_u / 80.0 ** 2 * np.pi * 6.0 ** 2
+    assert 0.6 * expected < m_c < 1.05 * expected, (m_c, expected)
+    # no new kernel: both scenes load the plain 2D periodic kernel's module
+    mods = dict(re.findall(r"^(\w+): kernel module (\S+)$", out, re.M))
+    assert mods["uniform"] == mods["cavity"], mods
+    assert mods["cavity"].startswith(f"_shock_kernel_{KernelConfig(dim=2).tag}_"), mods
+    table = [tuple(map(float, ln.split())) for ln in re.findall(
+        r"^ +[\d.]+ +[\d.]+ +[\d.]+ +[\d.]+$", out, re.M)]
+    t, ratio = np.array([r[0] for r in table]), np.array([r[3] for r in table])
+    assert len(table) == 5 and t[-1] == 300.0, out
+    # a head start (the impulse disks cross the cavity without a collision), then the
+    # blast forgets it as it sweeps up far more mass than the cavity held
+    assert ratio[1] > 1.2 and np.all(np.diff(ratio[1:]) < 0) and 1.0 < ratio[-1] < 1.15
+    # at t = 1 t_c nothing has hit the cavity's edge yet: the impulse's whole energy,
+    # 2d disks of mass 1 at v0 = 1 (2 in 2D); in the uniform gas some is already lost
+    energy = dict(re.findall(r"^(\w+): moving disks .* of ([\d.]+) at t = 1 t_c", out, re.M))
+    assert float(energy["cavity"]) == pytest.approx(2.0, abs=1e-4)
+    assert float(energy["uniform"]) < 1.9
     assert_png(figure(out))

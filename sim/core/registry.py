@@ -30,10 +30,14 @@ The same :func:`resolve` validates an effect for a :class:`~sim.scene.Scene` and
 the entries: :mod:`sim` imports :mod:`sim.effects`, which registers them here.
 
 Adding an effect: one entry in :mod:`sim.effects` and, if it changes the dynamics, its
-branch in the kernel template under the flag it sets (docs/architecture.md).
+branch in the kernel template under the flag it sets (docs/architecture.md). A
+scene-level effect (parameters and a ``prepare``, no kernel parts) can also be
+registered from a script (:func:`register`; examples/add_an_effect.py).
 """
 from __future__ import annotations
 
+import pickle
+import threading
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -41,7 +45,8 @@ from shockbase import checks
 from shockbase.errors import InputError
 from shockbase.frozen import FrozenMap
 
-__all__ = ["Param", "Column", "StateArray", "Effect", "register", "EFFECTS", "resolve", "kernel_flags",
+__all__ = ["Param", "Column", "StateArray", "Effect", "register", "seal_package_effects",
+           "shipped", "install", "EFFECTS", "resolve", "kernel_flags",
            "flag_codes", "slot_layout", "active_columns", "CORE_FLOAT_SLOTS",
            "CORE_INT_SLOTS"]
 
@@ -192,16 +197,103 @@ CORE_FLOAT_SLOTS = ("BOX", "R", "DELTA", "REBASE", "COLLAPSE_GAP")
 CORE_INT_SLOTS = ("NC", "COLLAPSE_COUNT")
 
 
-def register(effect: Effect) -> Effect:
-    if effect.name in EFFECTS:
-        raise ValueError(f"effect {effect.name!r} is registered twice")
+_PACKAGE: set = set()      # the package's own effects (sim.effects), once sealed
+_LOCK = threading.Lock()   # a Dask worker may install shipped entries from two threads
+
+# what only the package can add: parts of the kernel (a flag needs its branch in the
+# kernel template; slots, columns, arrays, counters, bits and constants change the
+# layout of every kernel) and the engine's read-back of them
+_KERNEL_PARTS = ("flags_off", "flags", "flag_values", "float_slots", "int_slots",
+                 "constants", "columns", "arrays", "counters", "flag_bits", "readout")
+_HOW_TO = ('docs/architecture.md, "How to add an effect"')
+
+
+def register(effect: Effect, *, replace: bool = False) -> Effect:
+    """Add `effect` to the registry (and return it).
+
+    The package's entries (:mod:`sim.effects`) may set kernel flags, slots, columns and
+    state. An entry registered from outside the package (a script, a notebook, after
+    ``import sim``) must be a scene-level effect (``level="scene"``: parameters and a
+    ``prepare(scene, initial, rng)`` that changes the initial state, no kernel parts),
+    so it compiles no new kernel, and its functions must be picklable (defined at
+    module level), because ensembles send it to their worker processes with each task
+    (:func:`shipped`). A name that is taken is refused, unless ``replace=True`` for an
+    entry registered from outside (a notebook cell run again); the package's names
+    are never replaced."""
+    if not isinstance(effect, Effect):
+        raise InputError(f"register takes an Effect entry, got a {type(effect).__name__}")
+    name = effect.name
+    if not isinstance(name, str) or not name.isidentifier() or name != name.lower():
+        raise InputError(f"an effect's name is a lower-case identifier (a TOML key "
+                         f"[effects.NAME]), got {name!r}")
+    if name in _PACKAGE:
+        raise InputError(f"effect {name!r} is one of the toolkit's (sim.effects); give "
+                         "yours another name")
+    if name in EFFECTS and not (replace and _PACKAGE):
+        raise InputError(f"effect {name!r} is registered already; pass replace=True to "
+                         "redefine it (e.g. when a notebook cell runs again)")
+    if _PACKAGE:
+        _check_outside(effect)
     for flag, off in effect.flags_off.items():
         for other in EFFECTS.values():
             if flag in other.flags_off and other.flags_off[flag] != off:
                 raise ValueError(f"effects {other.name!r} and {effect.name!r} disagree on "
                                  f"the off value of kernel flag {flag}")
-    EFFECTS[effect.name] = effect
+    with _LOCK:
+        EFFECTS[name] = effect
     return effect
+
+
+def _check_outside(effect: Effect) -> None:
+    """An entry registered from outside the package: scene level, no kernel parts,
+    picklable (see :func:`register`)."""
+    name = effect.name
+    if effect.level != "scene":
+        raise InputError(f"effect {name!r}: an effect registered from outside the "
+                         "package is a scene-level one (level=\"scene\": its prepare "
+                         f"changes the initial state); one that changes the dynamics "
+                         f"needs a kernel branch inside the package ({_HOW_TO})")
+    parts = [part for part in _KERNEL_PARTS if getattr(effect, part)]
+    if parts or effect.removes or effect.cells_reach != 1:
+        parts += ["removes"] * effect.removes + ["cells_reach"] * (effect.cells_reach != 1)
+        raise InputError(f"effect {name!r} sets kernel parts ({', '.join(parts)}); "
+                         "from outside the package only a scene-level effect (params and "
+                         f"prepare) can be registered: a kernel branch goes into the "
+                         f"package ({_HOW_TO})")
+    try:
+        pickle.dumps(effect)
+    except (pickle.PicklingError, AttributeError, TypeError) as exc:
+        raise InputError(f"effect {name!r} cannot be sent to worker processes: define "
+                         "its functions (prepare, check, ...) at module level, not as "
+                         f"lambdas or nested functions ({type(exc).__name__}: {exc})"
+                         ) from None
+
+
+def seal_package_effects() -> None:
+    """Mark the entries registered so far as the package's own (sim.effects calls it
+    once, after its last entry): later entries come from outside (:func:`register`)."""
+    _PACKAGE.update(EFFECTS)
+
+
+def shipped(names) -> tuple:
+    """The entries among `names` registered from outside the package, in registration
+    order: what a worker process needs besides ``import sim`` to run a scene that
+    names them (:func:`install` there)."""
+    return tuple(eff for eff in EFFECTS.values() if eff.name in names
+                 and eff.name not in _PACKAGE)
+
+
+def install(entries) -> None:
+    """In a worker process: put the shipped `entries` (:func:`shipped`) into the
+    registry, replacing an older definition of the same name (a long-lived Dask worker
+    may have one from an earlier task), so that the task runs with the definition its
+    scene was made with."""
+    for eff in entries:
+        if eff.name in _PACKAGE:
+            raise InputError(f"effect {eff.name!r} is one of the toolkit's; a shipped "
+                             "entry cannot replace it")
+        with _LOCK:
+            EFFECTS[eff.name] = eff
 
 
 def resolve(effects, *, level: str, dim: int, core: dict, where: str = "effects."):
