@@ -24,15 +24,11 @@ from dask.distributed import LocalCluster
 
 import sim
 
-parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-parser.add_argument("--out", default="results/examples", help="output folder")
-out = Path(parser.parse_args().out)
-
 scene = sim.Scene(name="dask-blast", box=60.0, t_end=300.0, n_samples=13,
                   seeds=(1, 2, 3, 4), observables=("radius", "moving", "collisions"))
 
 
-def main():
+def main(out: Path):
     t0 = time.perf_counter()
     local = sim.run_ensemble(scene, max_workers=2)           # local processes
     t_local = time.perf_counter() - t0
@@ -64,5 +60,7 @@ def main():
     print("written:", path)
 
 
-if __name__ == "__main__":      # Dask's worker processes import this file: no runs there
-    main()
+if __name__ == "__main__":      # a spawned worker process may import this file: no runs
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default="results/examples", help="output folder")
+    main(Path(parser.parse_args().out))
