@@ -11,16 +11,18 @@ import socket
 from concurrent.futures import (FIRST_COMPLETED, Executor, ProcessPoolExecutor,
                                 wait)
 
-from shockbase import signals
+from shockbase import checks, signals
 from shockbase.errors import InputError
 
 from .core.engine import RunStoppedError
+from .core.registry import install, shipped
 from .initial import WORKER_BYTES, check_count, check_feasible
 from .results import EnsembleResult
 from .runner import run_scene
-from .scene import Scene
+from .scene import Scene, as_scene
 
-__all__ = ["run_ensemble", "make_executor", "default_workers"]
+__all__ = ["run_ensemble", "make_executor", "default_workers", "check_executor",
+           "DaskExecutor"]
 
 
 def default_workers() -> int:
@@ -29,6 +31,25 @@ def default_workers() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not Linux
         return os.cpu_count() or 1
+
+
+def check_executor(executor, max_workers=None) -> None:
+    """Refuse, in one line, an `executor` that is neither None nor an object with a
+    callable ``submit`` (a concurrent.futures-style executor), and `max_workers` that is
+    neither None nor a whole number >= 1. The usual slip: passing the pair that
+    :func:`make_executor` returns as the executor."""
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        what = type(executor).__name__
+        hint = ("make_executor returns a pair: executor, workers = sim.make_executor(...), "
+                "then pass executor=executor and the workers separately"
+                if isinstance(executor, tuple) else
+                'a spec such as "dask://HOST:PORT" goes through sim.make_executor first'
+                if isinstance(executor, str) else
+                "pass None (local processes) or a concurrent.futures-style executor")
+        raise InputError(f"executor must be None or an executor with a submit method, "
+                         f"got {checks.short_repr(executor)} (a {what}); {hint}")
+    if max_workers is not None:
+        checks.integer(max_workers, "max_workers", lo=1)
 
 
 _QUEUE = None      # a worker's progress queue (set by the pool's initializer)
@@ -40,7 +61,11 @@ def _init_worker(queue):
 
 
 def _run_seed(args):
-    scene_dict, seed = args
+    """One seed in a worker: (scene as a dict, seed, the effect entries registered
+    from outside the package that the scene names; a fresh worker process has only the
+    package's)."""
+    scene_dict, seed, entries = args
+    install(entries)
     progress = False
     if _QUEUE is not None:
         from .progress import QueueReporter
@@ -92,6 +117,8 @@ def run_ensemble(scene: Scene, executor: Executor | None = None,
     """
     from .progress import EnsembleProgress
 
+    as_scene(scene)
+    check_executor(executor, max_workers)
     own = executor is None
     serial = own and (len(scene.seeds) == 1 or max_workers == 1)
     workers = 1 if serial else min(len(scene.seeds), max_workers or default_workers())
@@ -149,7 +176,9 @@ def _parallel(scene, executor, workers, bar, runs, state):
         except Exception:         # noqa: BLE001 - empty (or a broken queue after Ctrl-C)
             pass
 
-    futures = [executor.submit(_run_seed, (scene.to_dict(), s)) for s in scene.seeds]
+    entries = shipped(scene.effects)
+    futures = [executor.submit(_run_seed, (scene.to_dict(), s, entries))
+               for s in scene.seeds]
     seed_of = dict(zip(futures, scene.seeds))
     outcome = {}
     try:
@@ -194,7 +223,11 @@ def _parallel(scene, executor, workers, bar, runs, state):
 def make_executor(spec: str | None, workers: int | None = None):
     """(executor, max_workers) for run_ensemble from a spec: None or "local" (local
     processes, `workers` of them), "serial" (one after another in this process), or
-    "dask://HOST:PORT" (a Dask cluster; needs the optional dask[distributed])."""
+    "dask://HOST:PORT" (a Dask cluster; needs the optional dask[distributed]; the
+    executor is a :class:`DaskExecutor`, whose ``shutdown()`` closes the client it
+    opened: ``with executor: ...``). The two go to run_ensemble separately:
+    ``ex, workers = make_executor(spec); run_ensemble(scene, executor=ex,
+    max_workers=workers)``."""
     if workers is not None and workers < 1:
         raise InputError(f"workers must be >= 1, got {workers}")
     if workers is not None and spec in (None, "local"):
@@ -217,8 +250,26 @@ def make_executor(spec: str | None, workers: int | None = None):
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler at {address} "
                              f"({type(exc).__name__}: {exc})") from None
-        return client.get_executor(), workers
+        return DaskExecutor(client), workers
     raise InputError(f"unknown executor {spec!r}: use local, serial or dask://HOST:PORT")
+
+
+class DaskExecutor(Executor):
+    """The executor of a Dask client that :func:`make_executor` opened: ``submit`` goes
+    to the cluster (``client.get_executor()``), and ``shutdown()`` (or leaving a ``with``
+    block) also closes the client, so that the cluster can stop without a client
+    trying to reconnect to it."""
+
+    def __init__(self, client):
+        self.client = client
+        self._executor = client.get_executor()
+
+    def submit(self, fn, /, *args, **kwargs):
+        return self._executor.submit(fn, *args, **kwargs)
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        self._executor.shutdown(wait=wait and not cancel_futures)
+        self.client.close()
 
 
 def _probe_scheduler(address, timeout=3.0) -> None:
