@@ -150,7 +150,10 @@ def run_shock(spec):
     v0 = spec.get("v0", V0)
     vel = vel * (v0 / V0)
     t_c = 1.0 / (v0 * math.sqrt(len(pos) / box ** 2))
-    kw = {"effects": {"hopping": spec["hopping"]}} if spec.get("hopping") else {}
+    effects = dict(spec.get("effects", {}))
+    if spec.get("hopping"):
+        effects["hopping"] = spec["hopping"]
+    kw = {"effects": effects} if effects else {}
     w0 = time.perf_counter()
     e = Engine(pos, vel, box, restitution=R_SHOCK, delta=spec.get("delta", DELTA), **kw)
     build = time.perf_counter() - w0
@@ -205,9 +208,62 @@ def run_ambient(spec):
             "moving": e.counter("moving"), "t_window": [t_warm, t_warm + t_win]}
 
 
+def run_latency(spec):
+    """What one access to memory costs here, by footprint: a chase through a random
+    cycle of cache lines (each load's address comes from the one before: the latency)
+    and as many independent loads from random lines (addresses known ahead: the
+    hardware overlaps them), in an array of spec["mib"] MiB allocated as the engine's
+    state is (sim.core.state._aligned: huge pages from 2 MiB). ns per load."""
+    from numba import njit
+
+    from sim.core.state import _aligned
+
+    @njit(cache=True)
+    def sattolo(nxt, seed):
+        np.random.seed(seed)
+        n = nxt.size // 8
+        perm = np.arange(n)
+        for i in range(n - 1, 0, -1):         # one cycle through every line
+            j = np.random.randint(0, i)
+            perm[i], perm[j] = perm[j], perm[i]
+        for i in range(n):
+            nxt[8 * i] = 8 * perm[i]
+
+    @njit(cache=True)
+    def chase(nxt, steps):
+        k = 0
+        for _ in range(steps):
+            k = nxt[k]
+        return k
+
+    @njit(cache=True)
+    def gather(nxt, idx):
+        s = 0
+        for m in range(idx.size):
+            s += nxt[idx[m]]
+        return s
+
+    lines = max(8, int(spec["mib"] * 2 ** 20) // 64)
+    nxt = _aligned((lines * 8,), np.int64)
+    sattolo(nxt, 7)
+    steps = int(spec.get("loads", 2e7))
+    idx = 8 * np.random.default_rng(3).integers(0, lines, steps)
+    chase(nxt, 1000), gather(nxt, idx[:1000])            # compiled, pages touched
+    chase(nxt, min(steps, 4 * lines))                    # warm: caches and TLB
+    t0 = time.perf_counter()
+    chase(nxt, steps)
+    t_chase = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    gather(nxt, idx)
+    t_gather = time.perf_counter() - t0
+    return {"mib": spec["mib"], "loads": steps, "chase_ns": 1e9 * t_chase / steps,
+            "independent_ns": 1e9 * t_gather / steps, "huge_kib": huge_kib()}
+
+
 if __name__ == "__main__":
     spec = json.loads(sys.argv[1])
-    fn = {"gas": run_gas, "shock": run_shock, "ambient": run_ambient}[spec["case"]]
+    fn = {"gas": run_gas, "shock": run_shock, "ambient": run_ambient,
+          "latency": run_latency}[spec["case"]]
     res = fn(spec)
     res["engine"] = "this tree" if NEW else "0.1"
     print(json.dumps(res))

@@ -252,6 +252,51 @@ def case_scaling(args, out):
                   "crossings/coll", "state (MiB)"], rows)
 
 
+def case_latency(args, out):
+    """Where the growth of the cost per collision with N goes, in units of this
+    machine's memory: the latency of one load from a random line (a chase: each address
+    comes from the load before) and the cost of independent random loads (overlapped
+    by the hardware), in arrays the size of the 2D gas's state at N = 1e4, 1e5, 1e6 and
+    4e6, allocated as the state is (huge pages); then the gas at 1e4 and 1e6 (this tree,
+    best of --repeats by CPU time). The extra cost of a collision at 1e6 over 1e4,
+    divided by the extra latency of a load from main memory over one from the L3, is
+    the number of loads per collision whose wait nothing hides (the prefetched ones
+    are not among them)."""
+    sizes = {"1e4": 1.46, "1e5": 14.5, "1e6": 145.0, "4e6": 581.0}     # MiB, the scaling case
+    lat = {}
+    for name, mib in sizes.items():
+        runs = [worker({"case": "latency", "mib": mib, "loads": 1e7 if args.quick else 3e7})
+                for _ in range(args.repeats)]
+        lat[name] = min(runs, key=lambda r: r["chase_ns"])
+    coll = 4e5 if args.quick else 1e6
+    gas = {}
+    for n in (10_000, 1_000_000):
+        runs = [worker({"case": "gas", "n": n, "dim": 2, "warm": 1.0, "rate": 0.455,
+                        "collisions": coll}) for _ in range(args.repeats)]
+        gas[n] = min(runs, key=lambda r: r["cpu_s"] / r["collisions"])
+    ns = {n: 1e9 * g["cpu_s"] / g["collisions"] for n, g in gas.items()}
+    extra_ns = ns[1_000_000] - ns[10_000]
+    miss_ns = lat["1e6"]["chase_ns"] - lat["1e4"]["chase_ns"]
+    exposed = extra_ns / miss_ns
+    events = gas[1_000_000]["events"] / gas[1_000_000]["collisions"]
+    target = 1.5 * ns[10_000]
+    out["latency"] = {"loads": lat, "gas": {str(k): v for k, v in gas.items()},
+                      "ns_per_collision": {str(k): v for k, v in ns.items()},
+                      "exposed_loads_per_collision": exposed}
+    rows = [[name, f"{r['mib']:.4g}", f"{r['chase_ns']:.1f}", f"{r['independent_ns']:.2f}",
+             f"{r['huge_kib'] / 1024:.0f}"] for name, r in lat.items()]
+    text = table(["state of the gas at N", "MiB", "latency: dependent load (ns)",
+                  "independent random load (ns)", "huge pages (MiB)"], rows)
+    text += (f"\n\nThe gas: {ns[10_000]:.0f} ns of CPU per collision at N = 1e4, "
+             f"{ns[1_000_000]:.0f} ns at 1e6 ({ns[1_000_000] / ns[10_000]:.2f}x); the "
+             f"{extra_ns:.0f} ns more are **{exposed:.1f} loads per collision** "
+             f"({exposed / events:.1f} per event, {events:.2f} events per collision) that "
+             f"wait the full {miss_ns:.0f} ns more of a load from main memory than from the "
+             f"L3. Within 1.5x of 1e4 ({target:.0f} ns) would leave room for "
+             f"{max(0.0, (target - ns[10_000]) / miss_ns):.1f} such loads per collision.")
+    return text
+
+
 def case_memory(args, out):
     """Where the time of a collision goes at large N, by controlled experiments (this
     machine gives no hardware counters to `perf stat`): the elastic gas of case scaling,
@@ -392,6 +437,52 @@ def case_paper(args, out):
                   "last decade (s)", "last decade M coll/s", "moving at t_end"], rows)
     if "base" in b:
         text += f"\n\nThis tree / baseline: {b['base']['wall_s'] / b['this']['wall_s']:.2f}x faster."
+    return text
+
+
+def case_long(args, out):
+    """The long-run scene of the late-time law (docs/asymptotics.md): viscoelastic disks,
+    delta = 1e-6, at L = 2800 (2.0 M disks), decade by decade to 1e6 t_c (--quick: L =
+    1400 to 1e5), this tree beside the baseline. The front stays far inside the box, so
+    the blast's collisions are those of a smaller box; what the big box adds is the
+    state's size (the cost of a collision at millions of particles)."""
+    box, t_end = (1400.0, 1e5) if args.quick else (2800.0, 1e6)
+    spec = {"case": "shock", "box": box, "t_end": t_end, "delta": 1e-6,
+            "effects": {"viscoelastic": {"v_ref": 1.0}}}
+    every = {"this": [], "base": []}
+    for i in range(max(1, args.repeats)):
+        if args.pair and args.baseline:     # side by side, the cores swapped each repeat
+            cores = (CPU, args.pair) if i % 2 == 0 else (args.pair, CPU)
+            r_this, r_base = (finish(p) for p in (start(spec, cpu=cores[0]),
+                                                   start(spec, args.baseline, cpu=cores[1])))
+            every["this"].append(r_this)
+            every["base"].append(r_base)
+        else:
+            every["this"].append(worker(spec))
+            if args.baseline:
+                every["base"].append(worker(spec, args.baseline))
+    runs = {k: min(v, key=lambda r: r["cpu_s"]) for k, v in every.items() if v}
+    out["long"] = {**runs, "every_cpu_s": {k: [r["cpu_s"] for r in v] for k, v in every.items()}}
+    rows = []
+    for k, label in (("this", "this tree"), ("base", "baseline")):
+        if k not in runs:
+            continue
+        r = runs[k]
+        last = r["decades"][-1]
+        rows.append([label, f"{r['n']}", f"{r['wall_s']:.1f}", f"{r['cpu_s']:.1f}",
+                     f"{r['collisions']:.3g}", f"{r['events'] / r['collisions']:.2f}",
+                     f"{last['cpu_s']:.1f}",
+                     f"{last['collisions'] / last['cpu_s'] / 1e6:.3f}", f"{last['moving']}"])
+    text = table(["engine", "disks", "wall to t_end (s)", "CPU (s)", "collisions",
+                  "events/coll", "last decade CPU (s)", "last decade M coll/CPU s",
+                  "moving at t_end"], rows)
+    if "base" in runs:
+        text += (f"\n\nThis tree / baseline, CPU to t_end (best of {len(every['this'])}): "
+                 f"{runs['base']['cpu_s'] / runs['this']['cpu_s']:.2f}x faster (every run, "
+                 f"CPU s: this {', '.join(f'{r:.1f}' for r in out['long']['every_cpu_s']['this'])}; "
+                 f"baseline {', '.join(f'{r:.1f}' for r in out['long']['every_cpu_s']['base'])}); "
+                 f"the same collisions: "
+                 f"{runs['base']['collisions'] == runs['this']['collisions']}.")
     return text
 
 
@@ -566,8 +657,9 @@ def case_particles(args, out):
 
 
 CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory,
+         "latency": case_latency,
          "variants": case_variants, "sizes": case_sizes, "particles": case_particles,
-         "counts": case_counts, "paper": case_paper, "order": case_order,
+         "counts": case_counts, "paper": case_paper, "long": case_long, "order": case_order,
          "ambient": case_ambient, "big": case_big, "hopping": case_hopping}
 
 
