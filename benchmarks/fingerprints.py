@@ -3,11 +3,13 @@
     python benchmarks/fingerprints.py [--baseline SRC]
 
 Each scene (plain, viscoelastic, power law, both hopping schedules, ambient, the momentum
-budget, walls, 3D, 1D; small boxes, a few hundred t_c) runs once; its fingerprint is a
+budget, walls, 3D, 1D, two sizes, spin, drag, friction; small boxes, a few hundred t_c)
+runs once; its fingerprint is a
 hash of the final positions and velocities with the collision and event counts (and the
 budget's P and shell collision term). With --baseline (a checkout, e.g. `git worktree add
 ../baseline REV`) the same scenes run with that engine in another process and every
 fingerprint must be the same: a refactoring of the engine keeps trajectories bit for bit.
+A scene whose effect the baseline does not have is reported as not in the baseline.
 """
 from __future__ import annotations
 
@@ -33,6 +35,11 @@ SCENES = {
     "walls": {"boundary": "walls"},
     "d3": {"dim": 3, "box": 20.0, "t_end": 100.0},
     "d1": {"dim": 1, "box": 300.0, "phi": 0.5},
+    "sizes": {"effects": {"sizes": {"distribution": "bidisperse", "ratio": 1.4,
+                                    "fraction": 0.5}}},
+    "spin": {"effects": {"spin": {"beta": 0.5}}},
+    "drag": {"effects": {"drag": {"gamma": 0.01}}},
+    "friction": {"effects": {"friction": {"mu_g": 1e-4}}},
 }
 
 
@@ -42,7 +49,11 @@ def fingerprints() -> dict:
     import sim
     out = {}
     for key, extra in SCENES.items():
-        scene = sim.Scene(**{**BASE, **extra})
+        try:
+            scene = sim.Scene(**{**BASE, **extra})
+        except Exception as exc:   # noqa: BLE001 - an older tree without the effect
+            out[key] = f"absent ({type(exc).__name__})"
+            continue
         system = sim.build_system(scene, 1)
         eng = system.engine
         eng.run_until(scene.t_end * system.t_c)
@@ -77,9 +88,12 @@ def main(argv=None) -> int:
         print(json.dumps(mine, indent=1))
         return 0
     theirs = run_in(args.baseline)
-    differ = [k for k in mine if mine[k] != theirs.get(k)]
+    absent = [k for k in mine if isinstance(theirs.get(k), str)]
+    differ = [k for k in mine if k not in absent and mine[k] != theirs.get(k)]
     for k in mine:
-        print(f"{k:10s} {'same' if k not in differ else 'DIFFERS'}  {mine[k]}")
+        verdict = ("not in the baseline" if k in absent else
+                   "same" if k not in differ else "DIFFERS")
+        print(f"{k:10s} {verdict}  {mine[k]}")
     return 1 if differ else 0
 
 
