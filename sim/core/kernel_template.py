@@ -904,6 +904,13 @@ def first_contact(c4, c3, c2, c1, c0, top, tol, dd):
 
 
 @njit(**HOT)
+def squared_terms(d, w, h):
+    """One coordinate's share of |d + w x + h x^2|^2 = c4 x^4 + c3 x^3 + c2 x^2 + c1 x + c0:
+    (c4, c3, c2, c1, c0)."""
+    return h * h, 2.0 * w * h, w * w + 2.0 * d * h, 2.0 * d * w, d * d
+
+
+@njit(**HOT)
 def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
     """pair_time under Coulomb friction. Relative to i, j moves as D + W x + C x^2 / 2
     while both slide (x < T1, the earlier rest), then as D' + W' y + C' y^2 / 2 with
@@ -921,11 +928,12 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         return INF
     t1 = min(ti, tj)
     t2 = max(ti, tj)
-    # relative state at now (D, W, C) and at t1 (D', W', C'), one coordinate at a time
+    # relative state at now (D, W, C) and at t1 (D', W', C'), one coordinate at a time;
+    # e0 = |D|^2 and g0 = |D'|^2
     e4 = e3 = e2 = e1 = e0 = 0.0        # first piece (both sliding)
     g4 = g3 = g2 = g1 = g0 = 0.0        # second piece (one sliding)
-    dd = ww = cc = 0.0
-    dd2 = ww2 = cc2 = 0.0
+    ww = cc = 0.0
+    ww2 = cc2 = 0.0
     for k in range(DIM):
         vi = F[i, DIM + k]
         vj = F[j, DIM + k] * fj
@@ -934,14 +942,14 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         ai = -a * vi / ui if ui > 0.0 else 0.0
         aj = -a * vj / uj if uj > 0.0 else 0.0
         h = 0.5 * (aj - ai)
-        e4 += h * h
-        e3 += 2.0 * w * h
-        e2 += w * w + 2.0 * d * h
-        e1 += 2.0 * d * w
-        e0 += d * d
-        dd += d * d
+        c4, c3, c2, c1, c0 = squared_terms(d, w, h)
+        e4 += c4
+        e3 += c3
+        e2 += c2
+        e1 += c1
+        e0 += c0
         ww += w * w
-        cc += h * h
+        cc += c4
         d2 = d + (w + h * t1) * t1
         if ti <= tj:                     # i rests first; j slides on
             w2 = vj * (1.0 - t1 / tj) if tj > 0.0 else 0.0
@@ -949,28 +957,28 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         else:
             w2 = -vi * (1.0 - t1 / ti)
             h2 = -0.5 * ai
-        g4 += h2 * h2
-        g3 += 2.0 * w2 * h2
-        g2 += w2 * w2 + 2.0 * d2 * h2
-        g1 += 2.0 * d2 * w2
-        g0 += d2 * d2
-        dd2 += d2 * d2
+        c4, c3, c2, c1, c0 = squared_terms(d2, w2, h2)
+        g4 += c4
+        g3 += c3
+        g2 += c2
+        g1 += c1
+        g0 += c0
         ww2 += w2 * w2
-        cc2 += h2 * h2
+        cc2 += c4
     sigma = np.sqrt(sigma2)
     # round-off of the approach rate 2 D.W at the speeds of the pair (first_contact)
     eps = 32.0 * 2.220446049250313e-16
     # a piece on which the pair cannot close its gap is skipped: |D + W x + H x^2|
     # >= |D| - |W| x - |H| x^2
-    if t1 > 0.0 and np.sqrt(dd) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
-        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1, eps * np.sqrt(dd) * max(ui, uj),
-                          dd)
+    if t1 > 0.0 and np.sqrt(e0) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
+        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1, eps * np.sqrt(e0) * max(ui, uj),
+                          e0)
         if x < INF:
             return t + x
     top = t2 - t1
-    if np.sqrt(dd2) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
+    if np.sqrt(g0) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
         x = first_contact(g4, g3, g2, g1, g0 - sigma2, top,
-                          eps * np.sqrt(dd2) * max(ui, uj), dd2)
+                          eps * np.sqrt(g0) * max(ui, uj), g0)
         if x < INF:
             return t + t1 + x
     return INF
