@@ -904,10 +904,11 @@ def first_contact(c4, c3, c2, c1, c0, top, tol, dd):
 
 
 @njit(**HOT)
-def squared_terms(d, w, h):
-    """One coordinate's share of |d + w x + h x^2|^2 = c4 x^4 + c3 x^3 + c2 x^2 + c1 x + c0:
-    (c4, c3, c2, c1, c0)."""
-    return h * h, 2.0 * w * h, w * w + 2.0 * d * h, 2.0 * d * w, d * d
+def add_squared_terms(c, d, w, h):
+    """The coefficients c = (c4, c3, c2, c1, c0) of a quartic c4 x^4 + ... + c0 plus one
+    coordinate's share of |d + w x + h x^2|^2."""
+    return (c[0] + h * h, c[1] + 2.0 * w * h, c[2] + (w * w + 2.0 * d * h),
+            c[3] + 2.0 * d * w, c[4] + d * d)
 
 
 @njit(**HOT)
@@ -929,9 +930,9 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
     t1 = min(ti, tj)
     t2 = max(ti, tj)
     # relative state at now (D, W, C) and at t1 (D', W', C'), one coordinate at a time;
-    # e0 = |D|^2 and g0 = |D'|^2
-    e4 = e3 = e2 = e1 = e0 = 0.0        # first piece (both sliding)
-    g4 = g3 = g2 = g1 = g0 = 0.0        # second piece (one sliding)
+    # the constant terms e0 = |D|^2 and g0 = |D'|^2
+    e = (0.0, 0.0, 0.0, 0.0, 0.0)       # first piece (both sliding): e4 .. e0
+    g = (0.0, 0.0, 0.0, 0.0, 0.0)       # second piece (one sliding): g4 .. g0
     ww = cc = 0.0
     ww2 = cc2 = 0.0
     for k in range(DIM):
@@ -942,14 +943,9 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         ai = -a * vi / ui if ui > 0.0 else 0.0
         aj = -a * vj / uj if uj > 0.0 else 0.0
         h = 0.5 * (aj - ai)
-        c4, c3, c2, c1, c0 = squared_terms(d, w, h)
-        e4 += c4
-        e3 += c3
-        e2 += c2
-        e1 += c1
-        e0 += c0
+        e = add_squared_terms(e, d, w, h)
         ww += w * w
-        cc += c4
+        cc += h * h
         d2 = d + (w + h * t1) * t1
         if ti <= tj:                     # i rests first; j slides on
             w2 = vj * (1.0 - t1 / tj) if tj > 0.0 else 0.0
@@ -957,28 +953,23 @@ def pair_time_coulomb(F, prm, i, j, t, box, sigma2):
         else:
             w2 = -vi * (1.0 - t1 / ti)
             h2 = -0.5 * ai
-        c4, c3, c2, c1, c0 = squared_terms(d2, w2, h2)
-        g4 += c4
-        g3 += c3
-        g2 += c2
-        g1 += c1
-        g0 += c0
+        g = add_squared_terms(g, d2, w2, h2)
         ww2 += w2 * w2
-        cc2 += c4
+        cc2 += h2 * h2
     sigma = np.sqrt(sigma2)
     # round-off of the approach rate 2 D.W at the speeds of the pair (first_contact)
     eps = 32.0 * 2.220446049250313e-16
     # a piece on which the pair cannot close its gap is skipped: |D + W x + H x^2|
     # >= |D| - |W| x - |H| x^2
-    if t1 > 0.0 and np.sqrt(e0) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
-        x = first_contact(e4, e3, e2, e1, e0 - sigma2, t1, eps * np.sqrt(e0) * max(ui, uj),
-                          e0)
+    if t1 > 0.0 and np.sqrt(e[4]) - (np.sqrt(ww) + np.sqrt(cc) * t1) * t1 <= sigma:
+        x = first_contact(e[0], e[1], e[2], e[3], e[4] - sigma2, t1,
+                          eps * np.sqrt(e[4]) * max(ui, uj), e[4])
         if x < INF:
             return t + x
     top = t2 - t1
-    if np.sqrt(g0) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
-        x = first_contact(g4, g3, g2, g1, g0 - sigma2, top,
-                          eps * np.sqrt(g0) * max(ui, uj), g0)
+    if np.sqrt(g[4]) - (np.sqrt(ww2) + np.sqrt(cc2) * top) * top <= sigma:
+        x = first_contact(g[0], g[1], g[2], g[3], g[4] - sigma2, top,
+                          eps * np.sqrt(g[4]) * max(ui, uj), g[4])
         if x < INF:
             return t + t1 + x
     return INF
