@@ -458,7 +458,11 @@ def load_ensemble(path) -> EnsembleResult:
     """The EnsembleResult of a file written by ``write_result(ensemble, path)``: per-run
     series of the scene's observables (derived ones are recomputed), the run metadata,
     and the snapshots of the first run (the only ones an ensemble file stores)."""
-    arrays, meta = read_result(path)
+    return _ensemble_of(*read_result(path), path)
+
+
+def _ensemble_of(arrays, meta, path) -> EnsembleResult:
+    """The EnsembleResult of an ensemble's file (its arrays and meta from read_result)."""
     if "runs" not in meta or "n_runs" not in meta:
         raise InputError(f"{path} holds a single run, not an ensemble")
     with content(path, "ensemble file"):
@@ -485,7 +489,7 @@ def load_result(path) -> "RunResult | EnsembleResult":
     module docstring (times in t_c, lengths in diameters)."""
     arrays, meta = read_result(path)
     if "runs" in meta:
-        return load_ensemble(path)
+        return _ensemble_of(arrays, meta, path)
     return _run_of(arrays, meta, path)
 
 

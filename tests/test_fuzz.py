@@ -197,6 +197,26 @@ def workdir(tmp_path_factory):
     return d
 
 
+@fuzz(30, cut=st.integers(0, 4000), flips=st.lists(st.tuples(st.integers(0, 10 ** 6),
+                                                              st.integers(1, 255)), max_size=6),
+      meta=st.sampled_from([None, "", "{", "[]", '{"scene": 1}', '{"runs": 3, "n_runs": 1}']),
+      examples=[{"cut": 0, "flips": [], "meta": None}, {"cut": 4000, "flips": [], "meta": "{"}])
+def test_result_files(workdir, tmp_path_factory, cut, flips, meta):
+    """A result file cut short, with bytes changed, or beside a broken JSON sidecar:
+    sim.load_result and sim.load_ensemble give back a result or one line, nothing else."""
+    src = (workdir / "run.npz").read_bytes()
+    data = bytearray(src[:cut] if cut < len(src) else src)
+    for at, x in flips:
+        if data:
+            data[at % len(data)] ^= x
+    d = tmp_path_factory.mktemp("result")
+    (d / "r.npz").write_bytes(bytes(data))
+    if meta is not None:
+        (d / "r.json").write_text(meta)
+    one_error(lambda: sim.load_result(d / "r.npz"))
+    one_error(lambda: sim.load_ensemble(d / "r.npz"))
+
+
 WORDS = ["-o", "--force", "--seed", "1", "0", "-1", "2.5", "nan", "inf", "1e400", "x", "",
          "--workers", "1000000", "--checkpoint", "--resume", "--checkpoint-every",
          "--observable", "radius", "energy", "nope", "--models", "bck", "power13,power",

@@ -21,7 +21,7 @@ import sys
 import tempfile
 import threading
 import time
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -454,7 +454,7 @@ def compile_entry_points(cfg: KernelConfig, module, calls) -> bool:
         if fresh:
             LOG.info("compiling the event-driven kernel for %s (first use of this "
                      "configuration: about a minute; cached in %s)", cfg.tag, folder)
-        with heartbeat(f"compiling the kernel for {cfg.tag}") if fresh else _nothing():
+        with heartbeat(f"compiling the kernel for {cfg.tag}") if fresh else nullcontext():
             for fn, args in calls:
                 fn.compile(tuple(typeof(a) for a in args))
         if fresh:
@@ -484,11 +484,6 @@ def heartbeat(what: str, every: float | None = None):
     finally:
         stop.set()
         thread.join()
-
-
-@contextmanager
-def _nothing():
-    yield
 
 
 def announce_on_stderr() -> None:
