@@ -113,6 +113,8 @@ def run_gas(spec):
     experiment(spec)
     pos, vel, box = gas(spec["n"], spec.get("seed", 0), spec.get("dim", 2))
     kw = {"diagnostics": True} if spec.get("diagnostics") else {}
+    if spec.get("lookahead"):
+        kw["lookahead"] = True
     if spec.get("particles", "plain") != "plain":
         pos, kw["effects"], box = particles(spec, pos, box, spec.get("seed", 0))
     e = Engine(pos, vel, box, **kw)

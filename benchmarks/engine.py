@@ -3,7 +3,8 @@ with the fastest C code we know, in one run.
 
     python benchmarks/engine.py [--quick] [--baseline SRC] [--c2d BIN]
                                 [--cases gas,scaling,memory,variants,sizes,particles,paper,
-                                         order,ambient,big,hopping,counts]
+                                         order,ambient,big,hopping,counts,
+                                         lookahead]
                                 [--variant NAME=SRC ...] [--sizes DIM:N,...]
                                 [--pair CPU2] [--out FILE]
 
@@ -23,6 +24,8 @@ core, alternating between the engines, so load and cache state hit them alike:
 * memory: the gas at N = 1e5, 1e6 (and 1e4) as it is, without transparent huge pages
   and in a random storage order: what the TLB and the cell order are worth;
 * variants: source trees side by side (--variant NAME=SRC) on the gas at --sizes;
+* lookahead: one run on two cores (Engine(lookahead=True)) against one core, on the gas
+  at --sizes (wall time; each process may use both cores);
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
 * particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
@@ -361,6 +364,41 @@ def case_variants(args, out):
                   "collisions", "same trajectory as this tree"], rows)
 
 
+def case_lookahead(args, out):
+    """One run on two cores (Engine(lookahead=True): a second thread reads ahead of the
+    run in the event calendar) against the run on one, on the gas of case scaling at
+    --sizes, alternating, each process allowed both cores; best of --repeats by wall
+    time (the lookahead thread's CPU time is the price, not the measure), with the
+    positions' checksum (a lookahead only reads, so it must be the same)."""
+    coll = 1e6 if args.quick else 4e6
+    both = f"{args.cpu},{args.pair}" if args.pair else "0,1"
+    rows, res = [], {}
+    for size in args.sizes.split(","):
+        dim, n = int(size.split(":")[0]), int(float(size.split(":")[1]))
+        runs = {"one core": [], "two cores (lookahead)": []}
+        for _ in range(args.repeats):
+            for k, la in (("one core", False), ("two cores (lookahead)", True)):
+                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": 1.0,
+                                       "rate": 0.455 if dim == 2 else 1.37,
+                                       "collisions": coll, "checksum": True,
+                                       "lookahead": la}, cpu=both))
+        b = {k: min(v, key=lambda r: r["wall_s"] / r["collisions"]) for k, v in runs.items()}
+        res[size] = runs
+        one = b["one core"]
+        same = all(x["collisions"] == one["collisions"] and x["checksum"] == one["checksum"]
+                   for v in runs.values() for x in v)
+        two = b["two cores (lookahead)"]
+        rows.append([f"{dim}D {n:.0e}", fmt(rate(one)), fmt(rate(two)),
+                     f"{rate(two) / rate(one):.3f}",
+                     ", ".join(f"{rate(x) / rate(y):.2f}" for x, y in
+                               zip(runs["two cores (lookahead)"], runs["one core"])),
+                     f"{two['cpu_s'] / two['wall_s']:.2f}", "yes" if same else "NO"])
+    out["lookahead"] = res
+    return table(["N", "one core (M coll/s)", "two cores, lookahead", "speed-up (best)",
+                  "speed-up, run by run", "CPU / wall (lookahead)", "same trajectory"],
+                 rows)
+
+
 def l3_bytes() -> int | None:
     """The last-level cache of core CPU (bytes), from sysfs; None where unknown."""
     best_level, size = -1, None
@@ -660,7 +698,8 @@ CASES = {"gas": case_gas, "scaling": case_scaling, "memory": case_memory,
          "latency": case_latency,
          "variants": case_variants, "sizes": case_sizes, "particles": case_particles,
          "counts": case_counts, "paper": case_paper, "long": case_long, "order": case_order,
-         "ambient": case_ambient, "big": case_big, "hopping": case_hopping}
+         "ambient": case_ambient, "big": case_big, "hopping": case_hopping,
+         "lookahead": case_lookahead}
 
 
 def machine() -> str:

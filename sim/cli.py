@@ -41,6 +41,9 @@ def register(sub) -> None:
     p.add_argument("--force", action="store_true",
                    help="replace an existing result at OUT (and an existing checkpoint "
                    "when not resuming)")
+    p.add_argument("--lookahead", action="store_true",
+                   help="run one seed on two cores, the second reading ahead of the run "
+                   "(the same result; faster only at millions of particles)")
     p.add_argument("-q", "--quiet", action="store_true",
                    help="no progress bar and no summary line (errors are still printed)")
     p.set_defaults(func=_simulate)
@@ -163,11 +166,17 @@ def _simulate(args) -> int:
     check_result_target(args.out, force=args.force,
                         protect=(args.checkpoint,) if args.checkpoint else ())
     progress = not args.quiet and sys.stderr.isatty()
-    if args.checkpoint:
+    single = bool(args.checkpoint) or args.lookahead       # one run, in this process
+    if single:
         if len(scene.seeds) != 1:
-            raise InputError("--checkpoint needs exactly one seed (use --seed)")
-        check_checkpoint(args.checkpoint, scene, scene.seeds[0], resume=args.resume,
-                         force=args.force)
+            need = "--checkpoint" if args.checkpoint else "--lookahead"
+            raise InputError(f"{need} needs exactly one seed (use --seed)")
+        if args.executor is not None or args.workers is not None:
+            raise InputError("--executor and --workers are for several seeds; a run with "
+                             "--checkpoint or --lookahead runs in this process")
+        if args.checkpoint:
+            check_checkpoint(args.checkpoint, scene, scene.seeds[0], resume=args.resume,
+                             force=args.force)
         check_feasible(scene)
         ex = None
     else:
@@ -176,7 +185,7 @@ def _simulate(args) -> int:
             n = 1 if workers == 1 else min(len(scene.seeds), workers or default_workers())
             check_feasible(scene, concurrent=n)
     try:
-        if args.checkpoint:
+        if single:
             from .progress import EnsembleProgress
 
             bar = EnsembleProgress(scene.name, scene.t_end, scene.seeds, enabled=progress)
@@ -184,7 +193,8 @@ def _simulate(args) -> int:
                 run = run_scene(scene, scene.seeds[0],
                                 progress=bar.update if progress else False,
                                 checkpoint=args.checkpoint, resume=args.resume,
-                                checkpoint_every=args.checkpoint_every)
+                                checkpoint_every=args.checkpoint_every,
+                                lookahead=args.lookahead)
             finally:
                 bar.close()
             result = EnsembleResult(scene, [run])

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from shockbase import VERSION
+from shockbase import VERSION, checks
 from shockbase.errors import InputError
 from shockbase.files import atomic_savez
 from shockbase.readers import content, read_npz
@@ -43,7 +43,8 @@ def _snapshot(view, ts, t_c) -> Snapshot:
 
 def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
               checkpoint: str | os.PathLike | None = None, checkpoint_every: float = 60.0,
-              resume: bool = False, stop_after_samples: int | None = None) -> RunResult:
+              resume: bool = False, stop_after_samples: int | None = None,
+              lookahead: bool = False) -> RunResult:
     """Run one realisation of `scene`.
 
     seed : which seed (default the scene's first).
@@ -59,6 +60,10 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
         taken keep their times). The checkpoint is read and checked (scene, seed)
         before the system is built.
     stop_after_samples : stop (as if interrupted) after this many samples (for tests).
+    lookahead : run on two cores, the second reading ahead of the run in the event
+        calendar (:class:`~sim.Engine`'s ``lookahead``): the same result bit for bit;
+        faster only when the state is much larger than the cache (millions of
+        particles; docs/engine-benchmarks.md), slower when it fits.
 
     A KeyboardInterrupt stops the run between compiled chunks; the result then has
     meta["status"] == "interrupted" and holds the samples taken so far. A run that
@@ -77,9 +82,11 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     check_feasible(scene)               # the scene's sizes, before reading anything
     if resume and checkpoint is not None and Path(checkpoint).exists():
         loaded = read_checkpoint(checkpoint, scene, seed)      # before any long work
+    lookahead = checks.boolean(lookahead, "lookahead")     # before the long build
     system = build_system(scene, seed)
     t_run0 = time.perf_counter()       # progress measures the run's cost, not the build
     eng = system.engine
+    eng.lookahead = lookahead
     view = eng.view
     times = sample_times(scene)
     names = scene.observables

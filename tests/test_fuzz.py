@@ -222,7 +222,7 @@ WORDS = ["-o", "--force", "--seed", "1", "0", "-1", "2.5", "nan", "inf", "1e400"
          "--observable", "radius", "energy", "nope", "--models", "bck", "power13,power",
          "bck,nope", "--window", "1:10", "10:1", "--d", "--t", "--R", "--t0", "--R0",
          "--a", "--v0", "--fps", "-q", "--no-figure", "--executor", "serial", "dask://x",
-         "--dataset", "--space", "linear", "--lam", "--bundled"]
+         "--dataset", "--space", "linear", "--lam", "--bundled", "--lookahead"]
 PATHS = ["tiny.toml", "run.npz", "run.json", "run", "curve.csv", "junk.npz", "new",
          "new.csv", "new.xyz", "new.gif", "run.csv", "curve.json", "ck.npz", ".", "nodir/x"]
 COMMANDS = [["simulate", "tiny.toml"], ["export", "run.npz"], ["fit", "curve.csv"],

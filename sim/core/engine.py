@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import threading
 import time
 
 import numpy as np
@@ -108,6 +109,13 @@ class Engine:
     diagnostics : bool
         Also count pair checks (``counter("pair_checks")``); a separate, slightly slower
         kernel, for benchmarks.
+    lookahead : bool
+        Run on two cores: a second thread walks the event calendar ahead of the run and
+        reads the rows the coming events will read, so that they are in the shared cache
+        when the run gets there. It writes nothing in the state, so the trajectory is
+        the same bit for bit; it pays only where the state is larger than the cache
+        (docs/engine-benchmarks.md). Also settable later (``engine.lookahead = True``);
+        ``engine.lookahead_walked`` counts the calendar buckets the thread has walked.
 
     Particles are stored internally in the engine's own order - by cell, the cells
     numbered in the kernel's small tiles (``sim.core.state.cell_index``), ties within a
@@ -118,7 +126,8 @@ class Engine:
 
     def __init__(self, positions, velocities, box, *, restitution=1.0, delta=0.0,
                  walls=False, cell_size=1.0, effects=None, rebase_interval=1024.0,
-                 collapse_count=100_000, collapse_gap=1e-12, diagnostics=False):
+                 collapse_count=100_000, collapse_gap=1e-12, diagnostics=False,
+                 lookahead=False):
         walls = checks.boolean(walls, "walls")
         box = checks.real(box, "box", lo=0.0, lo_open=True)
         pos, vel = _as_arrays(positions, velocities)
@@ -218,6 +227,9 @@ class Engine:
         self._apply_per_particle(effects or {}, n)
         self.collapsed = False
         self.time = 0.0
+        self.lookahead = lookahead
+        self._lookahead_compiled = False
+        self.lookahead_walked = 0       # calendar buckets the lookahead thread walked
         s = self._state
         # every function Python calls, typed from this state, so that a first
         # compilation happens here, announced and once across processes (build)
@@ -284,6 +296,15 @@ class Engine:
     def has_readout(self, name: str) -> bool:
         return any(name in registry.EFFECTS[e].readout for e in self.effects)
 
+    @property
+    def lookahead(self) -> bool:
+        """Whether runs use the lookahead thread (a second core; see the class doc)."""
+        return self._lookahead
+
+    @lookahead.setter
+    def lookahead(self, on) -> None:
+        self._lookahead = checks.boolean(on, "lookahead")
+
     # ---- running -------------------------------------------------------------------
     def step(self, t_stop: float, max_events: int) -> int:
         """Process at most `max_events` events up to absolute time `t_stop` (engine time
@@ -295,7 +316,10 @@ class Engine:
             raise InputError(f"t_stop must be >= the current time {self.time}, got {t_stop}")
         if max_events < 1:
             raise InputError(f"max_events must be >= 1, got {max_events}")
-        status = int(self._k.run(self._state, float(t_stop), int(max_events)))
+        if self.lookahead:
+            status = self._run_with_lookahead(float(t_stop), int(max_events))
+        else:
+            status = int(self._k.run(self._state, float(t_stop), int(max_events)))
         if status == STATUS["COLLAPSE"]:
             self.collapsed = True
             s = self._state
@@ -310,6 +334,24 @@ class Engine:
         if status in (STATUS["REACHED"], STATUS["IDLE"]):
             self.time = float(t_stop)
         return status
+
+    def _run_with_lookahead(self, t_stop: float, max_events: int) -> int:
+        """One call of the kernel's run with its lookahead thread beside it (both
+        release the GIL); the thread is stopped and joined however the run ends."""
+        k, s = self._k, self._state
+        if not self._lookahead_compiled:
+            k.lookahead(s, np.ones(4, dtype=np.int64))     # compiles (or loads); returns
+            self._lookahead_compiled = True
+        ctl = np.zeros(4, dtype=np.int64)
+        helper = threading.Thread(target=k.lookahead, args=(s, ctl), daemon=True,
+                                  name="shock-lookahead")
+        helper.start()
+        try:
+            return int(k.run(s, t_stop, max_events))
+        finally:
+            ctl[0] = 1
+            helper.join()
+            self.lookahead_walked += int(ctl[1])
 
     def _collapse_cause(self, r: float, delta: float) -> str:
         """The cause of a collapse (or of events that take no time) for these parameters,

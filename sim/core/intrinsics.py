@@ -3,6 +3,10 @@
 ``prefetch_row(a, i)`` asks the CPU to bring row i of a 2D array into the cache
 (LLVM's ``llvm.prefetch``, read, high locality): issued a few hundred cycles before the
 row is needed, it hides a cache miss. A hint only: it changes no value.
+
+``load_relaxed(a, i)`` reads item i of a 1D int64 array as an atomic load (LLVM's
+``monotonic`` ordering), so that a loop that polls a value another thread writes reads
+it afresh each time instead of once (a plain load may be hoisted out of the loop).
 """
 from llvmlite import ir
 from numba import types
@@ -35,3 +39,23 @@ def prefetch_row(typingctx, arr, row):
         return context.get_dummy_value()
 
     return types.void(arr, row), codegen
+
+
+@intrinsic
+def load_relaxed(typingctx, arr, index):
+    if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.dtype == types.int64
+            and isinstance(index, types.Integer)):
+        return None
+
+    def codegen(context, builder, sig, args):
+        aryty = sig.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        idx = context.cast(builder, args[1], sig.args[1], types.intp)
+        ptr = cgutils.get_item_pointer2(context, builder, data=ary.data,
+                                        shape=cgutils.unpack_tuple(builder, ary.shape),
+                                        strides=cgutils.unpack_tuple(builder, ary.strides),
+                                        layout=aryty.layout, inds=[idx],
+                                        wraparound=False)
+        return builder.load_atomic(ptr, "monotonic", 8)
+
+    return types.int64(arr, index), codegen
