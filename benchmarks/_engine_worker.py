@@ -156,6 +156,8 @@ def run_shock(spec):
     if spec.get("hopping"):
         effects["hopping"] = spec["hopping"]
     kw = {"effects": effects} if effects else {}
+    if spec.get("lookahead"):
+        kw["lookahead"] = True
     w0 = time.perf_counter()
     e = Engine(pos, vel, box, restitution=R_SHOCK, delta=spec.get("delta", DELTA), **kw)
     build = time.perf_counter() - w0

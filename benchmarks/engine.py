@@ -25,7 +25,7 @@ core, alternating between the engines, so load and cache state hit them alike:
   and in a random storage order: what the TLB and the cell order are worth;
 * variants: source trees side by side (--variant NAME=SRC) on the gas at --sizes;
 * lookahead: one run on two cores (Engine(lookahead=True)) against one core, on the gas
-  at --sizes (wall time; each process may use both cores);
+  at --sizes and on case long's blast (wall time; each process may use both cores);
 * sizes: the gas at N = 1e4 ... 2e5, the cost per collision beside the state's size
   over the last-level cache (where it steps up, and that the work does not);
 * particles: the gas with unit smooth disks, a bidisperse 1:1.4 mixture and rough disks
@@ -393,10 +393,33 @@ def case_lookahead(args, out):
                      ", ".join(f"{rate(x) / rate(y):.2f}" for x, y in
                                zip(runs["two cores (lookahead)"], runs["one core"])),
                      f"{two['cpu_s'] / two['wall_s']:.2f}", "yes" if same else "NO"])
-    out["lookahead"] = res
-    return table(["N", "one core (M coll/s)", "two cores, lookahead", "speed-up (best)",
+    text = table(["N", "one core (M coll/s)", "two cores, lookahead", "speed-up (best)",
                   "speed-up, run by run", "CPU / wall (lookahead)", "same trajectory"],
                  rows)
+    # a blast, where the events are in the shell: case long's scene (--quick: L = 1400)
+    box, t_end = (1400.0, 1e5) if args.quick else (2800.0, 1e6)
+    spec = {"case": "shock", "box": box, "t_end": t_end, "delta": 1e-6, "fingerprint": True,
+            "effects": {"viscoelastic": {"v_ref": 1.0}}}
+    every = {False: [], True: []}
+    for _ in range(args.repeats):
+        for la in (False, True):
+            every[la].append(worker({**spec, "lookahead": la}, cpu=both))
+    b = {la: min(v, key=lambda r: r["wall_s"]) for la, v in every.items()}
+    same = all(r["positions_checksum"] == b[False]["positions_checksum"] and
+               r["collisions"] == b[False]["collisions"] for v in every.values() for r in v)
+    last = {la: b[la]["decades"][-1] for la in b}
+    text += (f"\n\nThe blast of case long (L = {box:g}, {b[False]['n']} viscoelastic disks, "
+             f"delta = 1e-6, to {t_end:g} t_c; best of {args.repeats} by wall time): one "
+             f"core {b[False]['wall_s']:.1f} s, two cores {b[True]['wall_s']:.1f} s, "
+             f"{b[False]['wall_s'] / b[True]['wall_s']:.3f}x (run by run: "
+             + ", ".join(f"{x['wall_s'] / y['wall_s']:.2f}" for x, y in zip(every[True],
+                                                                            every[False]))
+             + f"); last decade {last[False]['collisions'] / last[False]['wall_s'] / 1e6:.3f} "
+             f"against {last[True]['collisions'] / last[True]['wall_s'] / 1e6:.3f} M coll/s; "
+             f"the same trajectory: {'yes' if same else 'NO'}.")
+    out["lookahead"] = res
+    out["lookahead_long"] = {str(k): v for k, v in every.items()}
+    return text
 
 
 def l3_bytes() -> int | None:
