@@ -412,8 +412,8 @@ def case_lookahead(args, out):
              f"delta = 1e-6, to {t_end:g} t_c; best of {args.repeats} by wall time): one "
              f"core {b[False]['wall_s']:.1f} s, two cores {b[True]['wall_s']:.1f} s, "
              f"{b[False]['wall_s'] / b[True]['wall_s']:.3f}x (run by run: "
-             + ", ".join(f"{x['wall_s'] / y['wall_s']:.2f}" for x, y in zip(every[True],
-                                                                            every[False]))
+             + ", ".join(f"{one['wall_s'] / two['wall_s']:.2f}"
+                         for one, two in zip(every[False], every[True]))
              + f"); last decade {last[False]['collisions'] / last[False]['wall_s'] / 1e6:.3f} "
              f"against {last[True]['collisions'] / last[True]['wall_s'] / 1e6:.3f} M coll/s; "
              f"the same trajectory: {'yes' if same else 'NO'}.")

@@ -43,7 +43,7 @@ def register(sub) -> None:
                    "when not resuming)")
     p.add_argument("--lookahead", action="store_true",
                    help="run one seed on two cores, the second reading ahead of the run "
-                   "(the same result; faster only at millions of particles)")
+                   "(the same result; faster only for a gas of millions of particles, not a blast)")
     p.add_argument("-q", "--quiet", action="store_true",
                    help="no progress bar and no summary line (errors are still printed)")
     p.set_defaults(func=_simulate)

@@ -62,8 +62,9 @@ def run_scene(scene: Scene, seed: int | None = None, *, progress=False,
     stop_after_samples : stop (as if interrupted) after this many samples (for tests).
     lookahead : run on two cores, the second reading ahead of the run in the event
         calendar (:class:`~sim.Engine`'s ``lookahead``): the same result bit for bit;
-        faster only when the state is much larger than the cache (millions of
-        particles; docs/engine-benchmarks.md), slower when it fits.
+        faster only where the events are spread over millions of particles (a gas, an
+        ambient temperature), slower in a blast and wherever the state fits in the
+        cache (docs/engine-benchmarks.md, "one run on two cores").
 
     A KeyboardInterrupt stops the run between compiled chunks; the result then has
     meta["status"] == "interrupted" and holds the samples taken so far. A run that

@@ -113,8 +113,10 @@ class Engine:
         Run on two cores: a second thread walks the event calendar ahead of the run and
         reads the rows the coming events will read, so that they are in the shared cache
         when the run gets there. It writes nothing in the state, so the trajectory is
-        the same bit for bit; it pays only where the state is larger than the cache
-        (docs/engine-benchmarks.md). Also settable later (``engine.lookahead = True``);
+        the same bit for bit. It pays only where the events are spread over a state much
+        larger than the cache (a gas of millions of particles: 1.1-1.4x); a blast's
+        events are in its shell, whose rows are in cache, and run slower with it, as
+        does any state that fits (docs/engine-benchmarks.md, "one run on two cores"). Also settable later (``engine.lookahead = True``);
         ``engine.lookahead_walked`` counts the calendar buckets the thread has walked.
 
     Particles are stored internally in the engine's own order - by cell, the cells
