@@ -50,6 +50,12 @@ class Sample:
         return self.view.positions(self.t, wrap=False)
 
     @cached_property
+    def all_velocities(self):
+        """(N, d) velocities of every particle (each read of view.velocities computes
+        them anew, a pass over the state)."""
+        return self.view.velocities
+
+    @cached_property
     def x(self):
         """(M, d) positions of the live moving particles minus the impulse point."""
         x = self.all_positions[self.ids] - self.centre
@@ -63,7 +69,7 @@ class Sample:
 
     @cached_property
     def v(self):
-        return self.view.velocities[self.ids]
+        return self.all_velocities[self.ids]
 
     @cached_property
     def m(self):
@@ -136,7 +142,7 @@ def _radial_momentum(s):
 
 def _energy(s):
     live = ~s.view.flag("removed")                  # hopped particles left the plane
-    return float(0.5 * np.sum(s.view.masses[live, None] * s.view.velocities[live] ** 2))
+    return float(0.5 * np.sum(s.view.masses[live, None] * s.all_velocities[live] ** 2))
 
 
 def _energy_rotational(s):
@@ -201,12 +207,12 @@ def _radial_profile(s):
     out = np.zeros((3, PROFILE_BINS))
     if front <= 0:
         return out
-    x = v.positions(s.t, wrap=False) - s.centre
+    x = s.all_positions - s.centre
     if s.periodic:
         x -= s.box * np.round(x / s.box)
     live = ~v.flag("removed")
     x = x[live]
-    vel = v.velocities[live]
+    vel = s.all_velocities[live]
     r = np.sqrt(np.sum(x * x, axis=1))
     d = x.shape[1]
     with np.errstate(invalid="ignore", divide="ignore"):

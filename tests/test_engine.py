@@ -364,3 +364,30 @@ def test_sticky_sparse_ring_and_event_budget():
         sticky_1d(x, v, 20.0, 1e6, max_events=3)
     with pytest.raises(ValueError, match="at least one rod"):
         sticky_1d([], [], 10.0, 1.0)
+
+
+@pytest.mark.parametrize("dim, periodic", [(1, True), (2, True), (3, True), (2, False)])
+def test_the_overlap_check_finds_what_the_closest_pair_finds(dim, periodic):
+    """The engine's overlap check (closest_overlapping_pair: only the pairs within
+    reach) against the nearest-neighbour search (closest_pair), on points that overlap
+    in many places, across the periodic boundary too, and on a packing with none."""
+    from sim.core.engine import closest_overlapping_pair
+
+    box = 12.0
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        pos = rng.random((40, dim)) * box
+        pos[0, 0], pos[1, 0] = 0.05, box - 0.05 * seed     # a pair across the boundary
+        if dim > 1:
+            pos[1, 1:] = pos[0, 1:]
+        i, j, dist = closest_pair(pos, box, periodic=periodic)
+        for reach in (0.999999999, 0.3, 1e-3):
+            a, b, d = closest_overlapping_pair(pos, box, reach, periodic=periodic)
+            if dist < reach:
+                assert d == pytest.approx(dist, rel=1e-12) and {a, b} != {-1}
+                assert np.isclose(min_distance(pos[[a, b]], box) if periodic else
+                                  np.linalg.norm(pos[a] - pos[b]), d)
+            else:
+                assert (a, b, d) == (-1, -1, np.inf)
+    pos = random_packing({1: 8, 2: 200, 3: 500}[dim], 40.0, dim, np.random.default_rng(1))
+    assert closest_overlapping_pair(pos, 40.0, 1.0 - 1e-9, periodic) == (-1, -1, np.inf)

@@ -648,8 +648,8 @@ def _validate_configuration(pos, vel, box, walls, radii=None):
         pos = pos - box * np.floor(pos / box)
         pos[pos >= box] -= box
     if radii is None:
-        i, j, dist = closest_pair(pos, box, periodic=not walls)
-        if dist < 1.0 - 1e-9:
+        i, j, dist = closest_overlapping_pair(pos, box, 1.0 - 1e-9, periodic=not walls)
+        if i >= 0:
             raise InputError(f"particles {i} and {j} overlap: centre distance {dist:.6g} "
                              "< 1 (the diameter)")
     else:
@@ -682,6 +682,32 @@ def closest_sized_pair(pos, box, radii, periodic=True):
     contact = radii[pairs[:, 0]] + radii[pairs[:, 1]]
     k = int(np.argmin(dist / contact))
     return int(pairs[k, 0]), int(pairs[k, 1]), float(dist[k]), float(contact[k])
+
+
+def closest_overlapping_pair(pos, box, reach, periodic=True):
+    """(i, j, distance) of the closest pair of centres nearer than `reach` (diameters),
+    (-1, -1, inf) if there is none. Asks the KD-tree only for the pairs within `reach`,
+    which at a packing's densities are few: 3.7x faster than :func:`closest_pair`'s
+    nearest-neighbour query at 2 M spheres (docs/engine-benchmarks.md)."""
+    from scipy.spatial import cKDTree
+
+    if pos.shape[0] < 2:
+        return -1, -1, np.inf
+    p = pos
+    if periodic:
+        p = np.mod(pos, box)
+        p[p >= box] = 0.0
+    tree = cKDTree(p, boxsize=box if periodic else None, balanced_tree=False,
+                   compact_nodes=False)
+    pairs = tree.query_pairs(reach, output_type="ndarray")
+    if len(pairs) == 0:
+        return -1, -1, np.inf
+    d = p[pairs[:, 0]] - p[pairs[:, 1]]
+    if periodic:
+        d -= box * np.round(d / box)
+    dist = np.sqrt(np.sum(d * d, axis=1))
+    k = int(np.argmin(dist))
+    return int(pairs[k, 0]), int(pairs[k, 1]), float(dist[k])
 
 
 def closest_pair(pos, box, periodic=True):
