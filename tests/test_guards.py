@@ -19,24 +19,10 @@ import sim
 from shockbase.curves import load_curves
 from shockbase.errors import InputError
 from shockbase.readers import read_json, read_npz, read_text
+from shock_cmd import one_line, shock
 
 TINY = ('name = "tiny"\nbox = 30.0\nt_end = 20.0\nn_samples = 4\nseeds = [1]\n'
         'observables = ["radius", "moving"]\n')
-
-
-def shock(argv, capsys):
-    try:
-        rc = shock_cli.main([str(a) for a in argv])
-    except SystemExit as exc:
-        rc = exc.code
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
-def one_line(err):
-    lines = [ln for ln in err.splitlines() if ln.strip()]
-    assert len(lines) == 1 and "Traceback" not in err, err
-    return lines[0]
 
 
 @pytest.fixture(scope="module")

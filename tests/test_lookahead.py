@@ -10,10 +10,10 @@ import threading
 import numpy as np
 import pytest
 
-import shock_cli
 from shockbase.errors import InputError
 from sim import Engine, Scene, run_scene
 from sim.initial import random_packing
+from shock_cmd import shock
 
 
 def gas(n, dim, seed, phi=0.2):
@@ -109,15 +109,6 @@ def test_a_scene_gives_the_same_result():
 
 TINY = ('name = "tiny"\nbox = 40.0\nt_end = 30.0\nn_samples = 4\nseeds = [1, 2]\n'
         'observables = ["radius", "moving"]\n')
-
-
-def shock(argv, capsys):
-    try:
-        rc = shock_cli.main([str(a) for a in argv])
-    except SystemExit as exc:
-        rc = exc.code
-    out, err = capsys.readouterr()
-    return rc, out, err
 
 
 def test_the_command_line(tmp_path, capsys):

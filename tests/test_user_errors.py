@@ -20,26 +20,10 @@ import shock_cli
 import sim
 import theory
 from shockbase.errors import InputError, OutputError
+from shock_cmd import one_line, shock
 
 TINY = ('name = "tiny"\nbox = 40.0\nt_end = 50.0\nn_samples = 5\nseeds = [1]\n'
         'observables = ["radius", "moving"]\n')
-
-
-def shock(argv, capsys):
-    """(exit status, stdout, stderr) of ``shock ARGV`` run in this process."""
-    try:
-        rc = shock_cli.main([str(a) for a in argv])
-    except SystemExit as exc:             # argparse
-        rc = exc.code
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
-def one_line(err):
-    lines = [ln for ln in err.splitlines() if ln.strip()]
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    return lines[0]
 
 
 @pytest.fixture
