@@ -391,3 +391,7 @@ def test_the_overlap_check_finds_what_the_closest_pair_finds(dim, periodic):
                 assert (a, b, d) == (-1, -1, np.inf)
     pos = random_packing({1: 8, 2: 200, 3: 500}[dim], 40.0, dim, np.random.default_rng(1))
     assert closest_overlapping_pair(pos, 40.0, 1.0 - 1e-9, periodic) == (-1, -1, np.inf)
+    touching = np.zeros((3, dim))
+    touching[:, 0] = [2.0, 2.5, 7.0]                  # exactly `reach` apart: not nearer
+    assert closest_overlapping_pair(touching, 12.0, 0.5, periodic) == (-1, -1, np.inf)
+    assert closest_overlapping_pair(touching, 12.0, 0.5000001, periodic)[:2] == (0, 1)

@@ -114,10 +114,11 @@ class Engine:
         reads the rows the coming events will read, so that they are in the shared cache
         when the run gets there. It writes nothing in the state, so the trajectory is
         the same bit for bit. It pays only where the events are spread over a state much
-        larger than the cache (a gas of millions of particles: 1.1-1.4x); a blast's
-        events are in its shell, whose rows are in cache, and run slower with it, as
-        does any state that fits (docs/engine-benchmarks.md, "one run on two cores"). Also settable later (``engine.lookahead = True``);
-        ``engine.lookahead_walked`` counts the calendar buckets the thread has walked.
+        larger than the cache (a gas of millions of particles); a blast's events are in
+        its shell, whose rows are in cache, and run slower with it, as does any state
+        that fits (docs/engine-benchmarks.md, "one run on two cores"). Also settable
+        later (``engine.lookahead = True``); ``engine.lookahead_walked`` counts the
+        calendar buckets the thread has walked.
 
     Particles are stored internally in the engine's own order - by cell, the cells
     numbered in the kernel's small tiles (``sim.core.state.cell_index``), ties within a
@@ -687,8 +688,9 @@ def closest_sized_pair(pos, box, radii, periodic=True):
 def closest_overlapping_pair(pos, box, reach, periodic=True):
     """(i, j, distance) of the closest pair of centres nearer than `reach` (diameters),
     (-1, -1, inf) if there is none. Asks the KD-tree only for the pairs within `reach`,
-    which at a packing's densities are few: 3.7x faster than :func:`closest_pair`'s
-    nearest-neighbour query at 2 M spheres (docs/engine-benchmarks.md)."""
+    which at a packing's densities are few, rather than for every centre's nearest
+    neighbour as :func:`closest_pair` does: several times faster at millions of
+    particles (docs/engine-benchmarks.md, "the build and the samples")."""
     from scipy.spatial import cKDTree
 
     if pos.shape[0] < 2:
@@ -707,6 +709,8 @@ def closest_overlapping_pair(pos, box, reach, periodic=True):
         d -= box * np.round(d / box)
     dist = np.sqrt(np.sum(d * d, axis=1))
     k = int(np.argmin(dist))
+    if not dist[k] < reach:             # the tree's pairs include distance == reach
+        return -1, -1, np.inf
     return int(pairs[k, 0]), int(pairs[k, 1]), float(dist[k])
 
 
