@@ -167,6 +167,14 @@ def fmt(x, p=3):
 
 
 # ---- the cases ----------------------------------------------------------------------------
+def gas_spec(dim: int, n: int, collisions: float, warm: float = 1.0, **extra) -> dict:
+    """The worker's spec of the elastic gas at fraction 0.2 in `dim` dimensions: `warm`
+    time units of warm-up, then a window of about `collisions` collisions (0.455
+    collisions per disk and 1.37 per sphere per unit of time at unit rms speed)."""
+    return {"case": "gas", "n": n, "dim": dim, "warm": warm,
+            "rate": 0.455 if dim == 2 else 1.37, "collisions": collisions, **extra}
+
+
 def case_gas(args, out):
     ns = [10_000, 100_000] + ([] if args.quick else [1_000_000])
     coll = 1e6 if args.quick else 4e6
@@ -226,9 +234,7 @@ def case_scaling(args, out):
             runs["c"] = []
         for _ in range(args.repeats):
             for k, src in engines:
-                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": warm,
-                                       "rate": 0.455 if dim == 2 else 1.37,
-                                       "collisions": coll}, src))
+                runs[k].append(worker(gas_spec(dim, n, coll, warm=warm), src))
             if "c" in runs:
                 runs["c"].append(c2d(args.c2d, n, coll, warm))
         b = {k: min(v, key=lambda r: r["cpu_s"] / r["collisions"]) for k, v in runs.items()}
@@ -344,9 +350,7 @@ def case_variants(args, out):
         runs = {k: [] for k, _ in trees}
         for _ in range(args.repeats):
             for k, src in trees:
-                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": 1.0,
-                                       "rate": 0.455 if dim == 2 else 1.37,
-                                       "collisions": coll, "checksum": True},
+                runs[k].append(worker(gas_spec(dim, n, coll, checksum=True),
                                       Path(src) if src else None))
         b = {k: min(v, key=lambda r: r["cpu_s"] / r["collisions"]) for k, v in runs.items()}
         res[size] = runs
@@ -378,10 +382,8 @@ def case_lookahead(args, out):
         runs = {"one core": [], "two cores (lookahead)": []}
         for _ in range(args.repeats):
             for k, la in (("one core", False), ("two cores (lookahead)", True)):
-                runs[k].append(worker({"case": "gas", "n": n, "dim": dim, "warm": 1.0,
-                                       "rate": 0.455 if dim == 2 else 1.37,
-                                       "collisions": coll, "checksum": True,
-                                       "lookahead": la}, cpu=both))
+                runs[k].append(worker(gas_spec(dim, n, coll, checksum=True, lookahead=la),
+                                      cpu=both))
         b = {k: min(v, key=lambda r: r["wall_s"] / r["collisions"]) for k, v in runs.items()}
         res[size] = runs
         one = b["one core"]

@@ -50,6 +50,11 @@ class Sample:
         return self.view.positions(self.t, wrap=False)
 
     @cached_property
+    def live(self):
+        """(N,) bool: the particles still in the plane (not removed by hopping)."""
+        return ~self.view.flag("removed")
+
+    @cached_property
     def all_velocities(self):
         """(N, d) velocities of every particle (each read of view.velocities computes
         them anew, a pass over the state)."""
@@ -141,7 +146,7 @@ def _radial_momentum(s):
 
 
 def _energy(s):
-    live = ~s.view.flag("removed")                  # hopped particles left the plane
+    live = s.live                                   # hopped particles left the plane
     return float(0.5 * np.sum(s.view.masses[live, None] * s.all_velocities[live] ** 2))
 
 
@@ -149,7 +154,7 @@ def _energy_rotational(s):
     omega = s.view.angular_velocities
     if omega is None:
         return 0.0
-    live = ~s.view.flag("removed")
+    live = s.live
     inertia = s.view.moments_of_inertia
     return float(0.5 * np.sum(inertia[live, None] * omega[live] ** 2))
 
@@ -210,7 +215,7 @@ def _radial_profile(s):
     x = s.all_positions - s.centre
     if s.periodic:
         x -= s.box * np.round(x / s.box)
-    live = ~v.flag("removed")
+    live = s.live
     x = x[live]
     vel = s.all_velocities[live]
     r = np.sqrt(np.sum(x * x, axis=1))

@@ -661,25 +661,32 @@ def _validate_configuration(pos, vel, box, walls, radii=None):
     return np.ascontiguousarray(pos), np.ascontiguousarray(vel)
 
 
-def closest_sized_pair(pos, box, radii, periodic=True):
-    """(i, j, distance, contact distance) of the pair with the smallest ratio of centre
-    distance to contact distance r_i + r_j (the deepest overlap if any)."""
+def _pairs_within(pos, box, reach, periodic):
+    """(pairs (M, 2), their centre distances (M,)) of the centres at most `reach` apart
+    (the KD-tree's pairs; minimum images in a periodic box)."""
     from scipy.spatial import cKDTree
 
-    n = pos.shape[0]
-    if n < 2:
-        return -1, -1, np.inf, 1.0
-    p = np.mod(pos, box) if periodic else pos
+    if pos.shape[0] < 2:
+        return np.zeros((0, 2), dtype=np.intp), np.zeros(0)
+    p = pos
     if periodic:
+        p = np.mod(pos, box)
         p[p >= box] = 0.0
-    tree = cKDTree(p, boxsize=box if periodic else None)
-    pairs = tree.query_pairs(2.0 * float(radii.max()), output_type="ndarray")
-    if len(pairs) == 0:
-        return -1, -1, np.inf, 1.0
+    tree = cKDTree(p, boxsize=box if periodic else None, balanced_tree=False,
+                   compact_nodes=False)
+    pairs = tree.query_pairs(reach, output_type="ndarray")
     d = p[pairs[:, 0]] - p[pairs[:, 1]]
     if periodic:
         d -= box * np.round(d / box)
-    dist = np.sqrt(np.sum(d * d, axis=1))
+    return pairs, np.sqrt(np.sum(d * d, axis=1))
+
+
+def closest_sized_pair(pos, box, radii, periodic=True):
+    """(i, j, distance, contact distance) of the pair with the smallest ratio of centre
+    distance to contact distance r_i + r_j (the deepest overlap if any)."""
+    pairs, dist = _pairs_within(pos, box, 2.0 * float(radii.max()), periodic)
+    if len(pairs) == 0:
+        return -1, -1, np.inf, 1.0
     contact = radii[pairs[:, 0]] + radii[pairs[:, 1]]
     k = int(np.argmin(dist / contact))
     return int(pairs[k, 0]), int(pairs[k, 1]), float(dist[k]), float(contact[k])
@@ -691,23 +698,9 @@ def closest_overlapping_pair(pos, box, reach, periodic=True):
     which at a packing's densities are few, rather than for every centre's nearest
     neighbour as :func:`closest_pair` does: several times faster at millions of
     particles (docs/engine-benchmarks.md, "the build and the samples")."""
-    from scipy.spatial import cKDTree
-
-    if pos.shape[0] < 2:
-        return -1, -1, np.inf
-    p = pos
-    if periodic:
-        p = np.mod(pos, box)
-        p[p >= box] = 0.0
-    tree = cKDTree(p, boxsize=box if periodic else None, balanced_tree=False,
-                   compact_nodes=False)
-    pairs = tree.query_pairs(reach, output_type="ndarray")
+    pairs, dist = _pairs_within(pos, box, reach, periodic)
     if len(pairs) == 0:
         return -1, -1, np.inf
-    d = p[pairs[:, 0]] - p[pairs[:, 1]]
-    if periodic:
-        d -= box * np.round(d / box)
-    dist = np.sqrt(np.sum(d * d, axis=1))
     k = int(np.argmin(dist))
     if not dist[k] < reach:             # the tree's pairs include distance == reach
         return -1, -1, np.inf

@@ -14,6 +14,18 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 
+def _item_pointer(context, builder, sig, args, *more):
+    """The address of item (args[1], *more) of the array args[0] (no wraparound)."""
+    aryty = sig.args[0]
+    ary = context.make_array(aryty)(context, builder, args[0])
+    idx = context.cast(builder, args[1], sig.args[1], types.intp)
+    return cgutils.get_item_pointer2(context, builder, data=ary.data,
+                                     shape=cgutils.unpack_tuple(builder, ary.shape),
+                                     strides=cgutils.unpack_tuple(builder, ary.strides),
+                                     layout=aryty.layout, inds=[idx, *more],
+                                     wraparound=False)
+
+
 @intrinsic
 def prefetch_row(typingctx, arr, row):
     if not (isinstance(arr, types.Array) and arr.ndim == 2 and
@@ -21,15 +33,8 @@ def prefetch_row(typingctx, arr, row):
         return None
 
     def codegen(context, builder, sig, args):
-        aryty = sig.args[0]
-        ary = context.make_array(aryty)(context, builder, args[0])
         zero = context.get_constant(types.intp, 0)
-        idx = context.cast(builder, args[1], sig.args[1], types.intp)
-        ptr = cgutils.get_item_pointer2(context, builder, data=ary.data,
-                                        shape=cgutils.unpack_tuple(builder, ary.shape),
-                                        strides=cgutils.unpack_tuple(builder, ary.strides),
-                                        layout=aryty.layout, inds=[idx, zero],
-                                        wraparound=False)
+        ptr = _item_pointer(context, builder, sig, args, zero)
         i8p = ir.IntType(8).as_pointer()
         fnty = ir.FunctionType(ir.VoidType(), [i8p, ir.IntType(32), ir.IntType(32),
                                                ir.IntType(32)])
@@ -48,14 +53,7 @@ def load_relaxed(typingctx, arr, index):
         return None
 
     def codegen(context, builder, sig, args):
-        aryty = sig.args[0]
-        ary = context.make_array(aryty)(context, builder, args[0])
-        idx = context.cast(builder, args[1], sig.args[1], types.intp)
-        ptr = cgutils.get_item_pointer2(context, builder, data=ary.data,
-                                        shape=cgutils.unpack_tuple(builder, ary.shape),
-                                        strides=cgutils.unpack_tuple(builder, ary.strides),
-                                        layout=aryty.layout, inds=[idx],
-                                        wraparound=False)
-        return builder.load_atomic(ptr, "monotonic", 8)
+        return builder.load_atomic(_item_pointer(context, builder, sig, args), "monotonic",
+                                   8)
 
     return types.int64(arr, index), codegen
